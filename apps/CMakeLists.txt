@@ -1,0 +1,10 @@
+# The kitchenmap command: argument parsing and printing only; the work is in the libraries.
+add_executable(kitchenmap
+  main.cpp
+  command.cpp
+  cmd_acquire.cpp
+  cmd_align.cpp
+  cmd_cloud.cpp
+)
+target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
+target_link_libraries(kitchenmap PRIVATE kitchenmap_core CLI11::CLI11)

@@ -1,0 +1,50 @@
+#include "apps/command.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/progress.h"
+
+#ifndef KITCHENMAP_DATA_DIR
+#error "KITCHENMAP_DATA_DIR must name the project's data/ directory"
+#endif
+
+namespace kitchenmap::app {
+
+void addCommonOptions(CLI::App& sub, CommonOptions& o) {
+  sub.add_flag("--quiet,-q", o.quiet, "No progress output on stderr");
+  sub.add_option("--seed", o.seed, "Seed of every random choice (results are the same for the same seed)")
+      ->capture_default_str();
+  sub.add_option("--threads", o.threads, "Worker threads (0: all hardware threads)")->capture_default_str();
+  sub.add_flag("--print-config", o.print_config, "Print the effective options as a config file and exit");
+  sub.footer("Options may also come from --config FILE (TOML/INI; this command's section is [" + sub.get_name() + "]).");
+  sub.parse_complete_callback([&o] { setProgressEnabled(!o.quiet); });
+}
+
+void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body) {
+  sub.callback([&sub, &options, &run, body] {
+    if (!options.print_config) {
+      run = body;
+      return;
+    }
+    run = [&sub] {
+      // The root app prints the chosen subcommand's section, the form --config reads back.
+      std::fputs(sub.get_parent()->config_to_str(true, true).c_str(), stdout);
+      return static_cast<int>(kSuccess);
+    };
+  });
+}
+
+Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {
+  std::istringstream in(text);
+  Eigen::Vector3f v;
+  char c1 = 0, c2 = 0;
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof())
+    throw InputError(option, "expected three numbers as X,Y,Z, got '" + text + "'");
+  return v;
+}
+
+std::string defaultSessionDirectory() { return std::string(KITCHENMAP_DATA_DIR) + "/demo_session"; }
+
+}  // namespace kitchenmap::app

@@ -1,0 +1,30 @@
+# core: the point model, file formats, sessions, search, and the acquisition stage.
+add_library(kitchenmap_core
+  acquisition.cpp
+  acquisition_job.cpp
+  atomic_file.cpp
+  cloud.cpp
+  cloud_io.cpp
+  detail/cloud_builder.cpp
+  detail/columns.cpp
+  features.cpp
+  knn.cpp
+  matrix_io.cpp
+  normals.cpp
+  outlier_removal.cpp
+  parallel.cpp
+  pca_alignment.cpp
+  pcd_io.cpp
+  ply_format.cpp
+  ply_io.cpp
+  pose_json.cpp
+  progress.cpp
+  session.cpp
+  voxel_reduction.cpp
+  xyz_io.cpp
+)
+target_include_directories(kitchenmap_core PUBLIC ${PROJECT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
+target_compile_definitions(kitchenmap_core PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(kitchenmap_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json pcl_common
+  PRIVATE pcl_io nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -1,0 +1,81 @@
+#include "core/features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/knn.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+
+namespace kitchenmap {
+namespace {
+
+// The largest angle between consecutive neighbour directions projected on the tangent plane.
+double largestAngleGap(const Cloud& cloud, std::size_t self, const std::uint32_t* idx, std::size_t count,
+                       std::vector<double>& angles) {
+  const Eigen::Vector3f p = cloud[self].getVector3fMap();
+  const Eigen::Vector3f n = cloud[self].getNormalVector3fMap();
+  const Eigen::Vector3f u = n.unitOrthogonal();
+  const Eigen::Vector3f v = n.cross(u);
+  angles.clear();
+  for (std::size_t j = 0; j < count; ++j) {
+    if (idx[j] == self) continue;
+    const Eigen::Vector3f d = cloud[idx[j]].getVector3fMap() - p;
+    const float du = d.dot(u), dv = d.dot(v);
+    if (du == 0 && dv == 0) continue;
+    angles.push_back(std::atan2(dv, du));
+  }
+  if (angles.size() < 2) return 2 * M_PI;
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2 * M_PI - angles.back();
+  for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
+  return gap;
+}
+
+}  // namespace
+
+std::vector<bool> findBoundaryPoints(const Cloud& cloud, const BoundaryParams& params) {
+  const KnnIndex index(cloud);
+  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  const std::size_t k = static_cast<std::size_t>(std::max(params.neighbours, 3));
+  std::vector<char> boundary(cloud.size(), 0);
+  Progress progress("boundary points", cloud.size());
+#pragma omp parallel num_threads(threadCount(params.threads))
+  {
+    std::vector<std::uint32_t> idx;
+    std::vector<float> sq;
+    std::vector<double> angles;
+#pragma omp for schedule(dynamic, 2048)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (!std::isfinite(cloud[i].normal_x)) continue;
+      const std::size_t found = index.neighbourhood(cloud[i].getVector3fMap(), k, static_cast<float>(params.radius), idx, sq);
+      boundary[i] = largestAngleGap(cloud, i, idx.data(), found, angles) > params.angle_threshold;
+      if ((i & 4095) == 0) progress.advance(4096);
+    }
+  }
+  return std::vector<bool>(boundary.begin(), boundary.end());
+}
+
+EdgeResult findEdgePoints(const Cloud& cloud, const EdgeParams& params) {
+  EdgeResult r;
+  double sum = 0, sum_sq = 0;
+  std::size_t count = 0;
+  for (const Point& p : cloud) {
+    if (!std::isfinite(p.curvature)) continue;
+    sum += p.curvature;
+    sum_sq += double(p.curvature) * p.curvature;
+    ++count;
+  }
+  r.edge.assign(cloud.size(), false);
+  if (count < 2) return r;
+  r.mean_curvature = sum / double(count);
+  r.stddev = std::sqrt(std::max(0.0, (sum_sq - sum * sum / double(count)) / double(count - 1)));
+  r.threshold = r.mean_curvature + params.stddev_multiplier * r.stddev;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    r.edge[i] = std::isfinite(cloud[i].curvature) && cloud[i].curvature > r.threshold;
+  return r;
+}
+
+std::size_t countSet(const std::vector<bool>& flags) { return std::count(flags.begin(), flags.end(), true); }
+
+}  // namespace kitchenmap

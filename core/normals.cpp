@@ -1,0 +1,71 @@
+#include "core/normals.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/knn.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+
+namespace kitchenmap {
+namespace {
+
+void setNormal(Point& p, const Eigen::Vector3f& normal, float curvature) {
+  p.normal_x = normal.x();
+  p.normal_y = normal.y();
+  p.normal_z = normal.z();
+  p.curvature = curvature;
+}
+
+// The smallest principal direction of the neighbourhood, and its surface variation.
+void fitPlane(const Cloud& cloud, const std::uint32_t* idx, std::size_t count, Point& out,
+              const Eigen::Vector3f& viewpoint) {
+  if (count < 3) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    setNormal(out, Eigen::Vector3f::Constant(nan), nan);
+    return;
+  }
+  // Coordinates relative to the query point keep the double sums well conditioned.
+  const Eigen::Vector3d origin = out.getVector3fMap().cast<double>();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  for (std::size_t j = 0; j < count; ++j) {
+    const Eigen::Vector3d d = cloud[idx[j]].getVector3fMap().cast<double>() - origin;
+    sum += d;
+    sum_sq.noalias() += d * d.transpose();
+  }
+  const Eigen::Vector3d mean = sum / double(count);
+  const Eigen::Matrix3d covariance = sum_sq / double(count) - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);
+  const Eigen::Vector3d eig = solver.eigenvalues();  // ascending
+  Eigen::Vector3f normal = solver.eigenvectors().col(0).cast<float>();
+  if (normal.dot(viewpoint - out.getVector3fMap()) < 0) normal = -normal;
+  const double total = eig.sum();
+  setNormal(out, normal, total > 0 ? static_cast<float>(std::max(0.0, eig[0]) / total) : 0.0f);
+}
+
+}  // namespace
+
+void estimateNormals(Cloud& cloud, const NormalParams& params) {
+  const KnnIndex index(cloud);
+  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  const std::size_t k = static_cast<std::size_t>(std::max(params.neighbours, 3));
+  Progress progress("normals", cloud.size());
+  // Only normal and curvature members are written, never the xyz that other threads' searches read.
+#pragma omp parallel num_threads(threadCount(params.threads))
+  {
+    std::vector<std::uint32_t> idx;
+    std::vector<float> sq;
+#pragma omp for schedule(dynamic, 2048)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t found = index.neighbourhood(cloud[i].getVector3fMap(), k, static_cast<float>(params.radius), idx, sq);
+      fitPlane(cloud, idx.data(), found, cloud[i], params.viewpoint);
+      if ((i & 4095) == 0) progress.advance(4096);
+    }
+  }
+}
+
+}  // namespace kitchenmap

@@ -1,0 +1,62 @@
+#include "core/outlier_removal.h"
+
+#include <cmath>
+
+#include "core/knn.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+
+namespace kitchenmap {
+namespace {
+
+// Mean distance of every point to its k nearest other points.
+std::vector<float> meanNeighbourDistances(const Cloud& cloud, std::size_t k, int threads) {
+  const KnnIndex index(cloud);
+  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  std::vector<float> mean(cloud.size(), 0.0f);
+  Progress progress("outlier removal", cloud.size());
+#pragma omp parallel num_threads(threadCount(threads))
+  {
+    std::vector<std::uint32_t> idx(k + 1);
+    std::vector<float> sq(k + 1);
+#pragma omp for schedule(dynamic, 2048)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t found = index.nearest(cloud[i].getVector3fMap(), k + 1, idx.data(), sq.data());
+      double sum = 0.0;
+      for (std::size_t j = 1; j < found; ++j) sum += std::sqrt(sq[j]);  // j = 0 is the point itself
+      mean[i] = found > 1 ? static_cast<float>(sum / double(found - 1)) : 0.0f;
+      if ((i & 4095) == 0) progress.advance(4096);
+    }
+  }
+  return mean;
+}
+
+}  // namespace
+
+OutlierRemovalResult findStatisticalOutliers(const Cloud& cloud, const OutlierRemovalParams& params) {
+  OutlierRemovalResult result;
+  result.inlier.assign(cloud.size(), true);
+  result.kept = cloud.size();
+  if (cloud.size() < 3 || params.neighbours < 1) return result;
+  const std::size_t k = std::min<std::size_t>(params.neighbours, cloud.size() - 1);
+  const std::vector<float> mean = meanNeighbourDistances(cloud, k, params.threads);
+  // Sums in double over the float means, the sample (n - 1) variance: PCL's exact arithmetic,
+  // so that the same cloud keeps exactly the same points.
+  double sum = 0.0, sum_sq = 0.0;
+  for (float d : mean) {
+    sum += d;
+    sum_sq += d * d;
+  }
+  const double count = static_cast<double>(mean.size());
+  result.mean_distance = sum / count;
+  result.stddev = std::sqrt((sum_sq - sum * sum / count) / (count - 1.0));
+  result.threshold = result.mean_distance + params.stddev_multiplier * result.stddev;
+  result.kept = 0;
+  for (std::size_t i = 0; i < mean.size(); ++i) {
+    result.inlier[i] = mean[i] <= result.threshold;
+    result.kept += result.inlier[i];
+  }
+  return result;
+}
+
+}  // namespace kitchenmap

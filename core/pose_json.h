@@ -1,0 +1,15 @@
+#pragma once
+// Poses as the interchange formats write them: {"translation": [x, y, z],
+// "quaternion_xyzw": [x, y, z, w]}, mapping child-frame points into the parent frame.
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
+
+namespace kitchenmap {
+
+// InputError (naming `where`, e.g. "session.json: scans[0].sensor_pose") when malformed.
+Eigen::Isometry3d poseFromJson(const nlohmann::json& j, const std::string& where);
+nlohmann::json poseToJson(const Eigen::Isometry3d& pose);
+
+}  // namespace kitchenmap

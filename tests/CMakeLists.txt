@@ -1,0 +1,30 @@
+# GoogleTest suites, one executable per module, mirroring the source folders.
+include(GoogleTest)
+
+add_library(kitchenmap_test_support STATIC support/test_support.cpp)
+target_include_directories(kitchenmap_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(kitchenmap_test_support PUBLIC
+  KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}"
+  KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
+target_link_libraries(kitchenmap_test_support PUBLIC kitchenmap_core GTest::gtest)
+
+add_executable(test_core
+  core/test_acquisition.cpp
+  core/test_cloud_io.cpp
+  core/test_bad_input.cpp
+  core/test_features.cpp
+  core/test_normals.cpp
+  core/test_outlier_removal.cpp
+  core/test_pca_alignment.cpp
+  core/test_session.cpp
+  core/test_voxel_reduction.cpp
+)
+target_link_libraries(test_core PRIVATE kitchenmap_test_support GTest::gtest_main
+  pcl_filters pcl_features pcl_kdtree pcl_search)
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
+
+add_executable(test_apps apps/test_cli.cpp)
+target_compile_definitions(test_apps PRIVATE KITCHENMAP_EXE="$<TARGET_FILE:kitchenmap>")
+target_link_libraries(test_apps PRIVATE kitchenmap_test_support GTest::gtest_main)
+add_dependencies(test_apps kitchenmap)
+gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,121 @@
+// The kitchenmap command as scripts use it: outputs, exit codes, one-line errors, atomic files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "core/cloud_io.h"
+#include "tests/support/test_support.h"
+
+namespace kitchenmap {
+namespace {
+
+struct Outcome {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+Outcome run(const std::string& args) {
+  test::ScratchDir io;
+  const std::string command = std::string(KITCHENMAP_EXE) + " " + args + " >" + io.file("out") + " 2>" + io.file("err") + " </dev/null";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::readText(io.file("out")), test::readText(io.file("err"))};
+}
+
+int lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+TEST(Cli, InfoPrintsJson) {
+  const Outcome o = run("info --json " + test::sharedData("real/table_scene_mug_stereo_textured.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["points"], 307200);
+  EXPECT_EQ(j["finite_points"], 307200 - 97920);
+  EXPECT_EQ(j["height"], 480);
+}
+
+TEST(Cli, FilterWritesTheInliers) {
+  test::ScratchDir d;
+  const Outcome o = run("filter --quiet --k 50 --stddev 1.0 " + test::sharedData("pcl-oracles/bunny.pcd") + " " + d.file("f.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_TRUE(o.err.empty()) << "--quiet: " << o.err;
+  EXPECT_EQ(readCloud(d.file("f.pcd")).size(), 352u);
+}
+
+TEST(Cli, ConfigFileAndPrintConfig) {
+  test::ScratchDir d;
+  test::writeText(d.file("c.toml"), "[filter]\nk = 7\nstddev = 2.5\n[normals]\nk = 9\n");
+  const Outcome o = run("filter --config " + d.file("c.toml") + " --print-config in.pcd out.pcd");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("filter.k=7"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("filter.stddev=2.5"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("normals.k=9"), std::string::npos) << o.out;
+  EXPECT_EQ(run("filter --config /no/such/config.toml a.pcd b.pcd").exit_code, 2);
+}
+
+TEST(Cli, MissingInputIsExitTwoWithOneLine) {
+  test::ScratchDir d;
+  const Outcome o = run("filter /no/such/cloud.pcd " + d.file("f.pcd"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("/no/such/cloud.pcd"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(d.file("f.pcd")));
+}
+
+TEST(Cli, BadUsageIsExitTwo) {
+  EXPECT_EQ(run("filter --no-such-option a b").exit_code, 2);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("filter --help").exit_code, 0);
+}
+
+TEST(Cli, AFailedRunNeverReplacesGoodOutput) {
+  test::ScratchDir d;
+  const std::string out = d.file("f.pcd");
+  ASSERT_EQ(run("filter -q " + test::sharedData("pcl-oracles/bunny.pcd") + " " + out).exit_code, 0);
+  const std::string good = test::readText(out);
+  const std::string real = test::readText(test::sharedData("real/table_scene_lms400.pcd"));
+  test::writeText(d.file("cut.pcd"), real.substr(0, real.size() / 2));
+  const Outcome o = run("filter -q " + d.file("cut.pcd") + " " + out);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("cut.pcd"), std::string::npos);
+  EXPECT_EQ(test::readText(out), good);
+  for (const auto& entry : std::filesystem::directory_iterator(d.path()))
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+}
+
+TEST(Cli, UnwritableOutputIsExitTwo) {
+  const Outcome o = run("filter -q " + test::sharedData("pcl-oracles/bunny.pcd") + " /proc/kitchenmap-cannot-write.pcd");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+}
+
+TEST(Cli, AlignPcaWritesATransform) {
+  test::ScratchDir d;
+  const Outcome o = run("align-pca -q --json --out " + d.file("t.txt") + " " + test::sharedData("pcl-oracles/bun0.pcd") + " " +
+                        test::sharedData("pcl-oracles/bun0.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_NEAR(j["transform"][0][0].get<double>(), 1.0, 1e-6);
+  EXPECT_GT(j["overlap"].get<double>(), 0.99);
+  EXPECT_EQ(lines(test::readText(d.file("t.txt"))), 4);
+}
+
+TEST(Cli, AcquireTheDemoSession) {
+  test::ScratchDir d;
+  const Outcome o = run("acquire -q -o " + d.file("out"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto summary = nlohmann::json::parse(test::readText(d.file("out/acquisition.json")));
+  ASSERT_EQ(summary["scans"].size(), 5u);
+  for (const auto& scan : summary["scans"]) {
+    EXPECT_GT(scan["points"].get<int>(), 1000);
+    EXPECT_LT(scan["points"].get<int>(), scan["file_points"].get<int>());
+    EXPECT_TRUE(std::filesystem::exists(d.file("out/" + scan["acquired"].get<std::string>())));
+  }
+}
+
+}  // namespace
+}  // namespace kitchenmap
