@@ -23,7 +23,6 @@ find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features filters)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-find_package(nanoflann REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 

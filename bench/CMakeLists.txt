@@ -1,0 +1,4 @@
+# Benchmark programs: this project and its peers (PCL) side by side in one run, printing ratios.
+add_executable(bench_acquisition bench_acquisition.cpp)
+target_compile_definitions(bench_acquisition PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
+target_link_libraries(bench_acquisition PRIVATE kitchenmap_core pcl_filters pcl_features pcl_kdtree pcl_search OpenMP::OpenMP_CXX)

@@ -7,6 +7,7 @@ add_library(kitchenmap_core
   cloud_io.cpp
   detail/cloud_builder.cpp
   detail/columns.cpp
+  detail/kdtree.cpp
   features.cpp
   knn.cpp
   matrix_io.cpp
@@ -27,4 +28,4 @@ target_include_directories(kitchenmap_core PUBLIC ${PROJECT_SOURCE_DIR} ${PCL_IN
 target_compile_definitions(kitchenmap_core PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(kitchenmap_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json pcl_common
-  PRIVATE pcl_io nanoflann::nanoflann OpenMP::OpenMP_CXX)
+  PRIVATE pcl_io OpenMP::OpenMP_CXX)

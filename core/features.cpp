@@ -4,8 +4,6 @@
 #include <cmath>
 
 #include "core/knn.h"
-#include "core/parallel.h"
-#include "core/progress.h"
 
 namespace kitchenmap {
 namespace {
@@ -35,24 +33,15 @@ double largestAngleGap(const Cloud& cloud, std::size_t self, const std::uint32_t
 }  // namespace
 
 std::vector<bool> findBoundaryPoints(const Cloud& cloud, const BoundaryParams& params) {
-  const KnnIndex index(cloud);
-  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  const KnnIndex index(cloud, params.threads);
   const std::size_t k = static_cast<std::size_t>(std::max(params.neighbours, 3));
   std::vector<char> boundary(cloud.size(), 0);
-  Progress progress("boundary points", cloud.size());
-#pragma omp parallel num_threads(threadCount(params.threads))
-  {
-    std::vector<std::uint32_t> idx;
-    std::vector<float> sq;
-    std::vector<double> angles;
-#pragma omp for schedule(dynamic, 2048)
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (!std::isfinite(cloud[i].normal_x)) continue;
-      const std::size_t found = index.neighbourhood(cloud[i].getVector3fMap(), k, static_cast<float>(params.radius), idx, sq);
-      boundary[i] = largestAngleGap(cloud, i, idx.data(), found, angles) > params.angle_threshold;
-      if ((i & 4095) == 0) progress.advance(4096);
-    }
-  }
+  forEachNeighbourhood(index, k, static_cast<float>(params.radius), params.threads, "boundary points",
+                       [&](std::size_t i, const std::uint32_t* idx, const float*, std::size_t found) {
+                         if (!std::isfinite(cloud[i].normal_x)) return;
+                         thread_local std::vector<double> angles;
+                         boundary[i] = largestAngleGap(cloud, i, idx, found, angles) > params.angle_threshold;
+                       });
   return std::vector<bool>(boundary.begin(), boundary.end());
 }
 

@@ -1,42 +1,30 @@
 #include "core/knn.h"
 
-#include <nanoflann.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "core/detail/kdtree.h"
+#include "core/parallel.h"
+#include "core/progress.h"
 
 namespace kitchenmap {
-namespace {
-
-// Lets nanoflann read the cloud's points in place.
-struct CloudAdaptor {
-  const Cloud& cloud;
-  std::size_t kdtree_get_point_count() const { return cloud.size(); }
-  float kdtree_get_pt(std::uint32_t i, std::size_t dim) const { return cloud[i].data[dim]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor, float>,
-                                                 CloudAdaptor, 3, std::uint32_t>;
-constexpr std::size_t kLeafSize = 10;
-
-}  // namespace
 
 struct KnnIndex::Impl {
-  explicit Impl(const Cloud& cloud) : adaptor{cloud}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
-    tree.buildIndex();
-  }
-  CloudAdaptor adaptor;
-  Tree tree;
+  Impl(const Cloud& c, int threads) : cloud(c), tree(c, threads) {}
+  const Cloud& cloud;
+  detail::KdTree tree;
 };
 
-KnnIndex::KnnIndex(const Cloud& cloud) : impl_(std::make_unique<Impl>(cloud)) {}
+KnnIndex::KnnIndex(const Cloud& cloud, int threads) : impl_(std::make_unique<Impl>(cloud, threads)) {}
 KnnIndex::~KnnIndex() = default;
 
-std::size_t KnnIndex::size() const { return impl_->adaptor.cloud.size(); }
+std::size_t KnnIndex::size() const { return impl_->cloud.size(); }
+const Cloud& KnnIndex::cloud() const { return impl_->cloud; }
+const std::vector<std::uint32_t>& KnnIndex::spatialOrder() const { return impl_->tree.order(); }
 
 std::size_t KnnIndex::nearest(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices,
                               float* squared_distances) const {
-  if (k == 0 || size() == 0) return 0;
-  return impl_->tree.knnSearch(query.data(), k, indices, squared_distances);
+  return impl_->tree.nearest(query.data(), k, indices, squared_distances);
 }
 
 void KnnIndex::nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<std::uint32_t>& indices,
@@ -58,12 +46,87 @@ std::size_t KnnIndex::neighbourhood(const Eigen::Vector3f& query, std::size_t k,
 void KnnIndex::withinRadius(const Eigen::Vector3f& query, float radius, std::vector<std::uint32_t>& indices,
                             std::vector<float>& squared_distances) const {
   std::vector<std::pair<std::uint32_t, float>> matches;
-  impl_->tree.radiusSearch(query.data(), radius * radius, matches, nanoflann::SearchParams(32, 0.0f, true));
+  impl_->tree.withinRadius(query.data(), radius * radius, matches);
+  std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   indices.resize(matches.size());
   squared_distances.resize(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i) {
     indices[i] = matches[i].first;
     squared_distances[i] = matches[i].second;
+  }
+}
+
+namespace {
+
+// An upper bound of the squared k-th neighbour distance of `query`: the farthest of the
+// previous query's k neighbours (k real points lie within it). Nearby queries share most
+// neighbours, so the bound is nearly tight. Widened a little against float rounding.
+float boundFromPrevious(const Cloud& cloud, const Eigen::Vector3f& query, const std::vector<std::uint32_t>& previous) {
+  float farthest = 0;
+  for (std::uint32_t j : previous) farthest = std::max(farthest, (cloud[j].getVector3fMap() - query).squaredNorm());
+  return farthest * 1.0001f + 1e-12f;
+}
+
+// One thread's k-NN neighbourhoods, chained from query to query.
+class ChainedNearest {
+ public:
+  ChainedNearest(const detail::KdTree& tree, const Cloud& cloud, std::size_t k) : tree_(tree), cloud_(cloud), k_(k) {}
+
+  // `chained`: the previous call was for the point just before this one in the spatial order.
+  void search(const Eigen::Vector3f& q, bool chained) {
+    const float bound = chained && idx_.size() == k_ ? boundFromPrevious(cloud_, q, idx_) : std::numeric_limits<float>::max();
+    tree_.gatherNearest(q.data(), k_, bound, found_);
+    if (found_.size() < k_ && bound < std::numeric_limits<float>::max())
+      tree_.gatherNearest(q.data(), k_, std::numeric_limits<float>::max(), found_);
+    idx_.resize(found_.size());
+    sq_.resize(found_.size());
+    for (std::size_t j = 0; j < found_.size(); ++j) {
+      sq_[j] = found_[j].first;
+      idx_[j] = found_[j].second;
+    }
+  }
+
+  std::vector<std::uint32_t> idx_;
+  std::vector<float> sq_;
+
+ private:
+  const detail::KdTree& tree_;
+  const Cloud& cloud_;
+  std::size_t k_;
+  std::vector<std::pair<float, std::uint32_t>> found_;
+};
+
+}  // namespace
+
+void forEachNeighbourhood(const KnnIndex& index, std::size_t k, float radius, int threads, const char* stage,
+                          const NeighbourhoodVisitor& visit) {
+  const Cloud& cloud = index.cloud();
+  const detail::KdTree& tree = index.impl_->tree;
+  const std::vector<std::uint32_t>& order = tree.order();
+  const std::int64_t n = static_cast<std::int64_t>(order.size());
+  constexpr std::int64_t kChunk = 1024;
+  k = std::min(k, order.size());
+  Progress progress(stage, order.size());
+#pragma omp parallel num_threads(threadCount(threads))
+  {
+    ChainedNearest knn(tree, cloud, k);
+    std::vector<std::uint32_t> idx;
+    std::vector<float> sq;
+    std::int64_t previous = -2;
+#pragma omp for schedule(dynamic, kChunk)
+    for (std::int64_t pos = 0; pos < n; ++pos) {
+      const std::uint32_t i = order[pos];
+      const Eigen::Vector3f q = cloud[i].getVector3fMap();
+      if (radius > 0) {
+        index.withinRadius(q, radius, idx, sq);
+        visit(i, idx.data(), sq.data(), idx.size());
+      } else {
+        knn.search(q, previous == pos - 1);
+        previous = pos;
+        visit(i, knn.idx_.data(), knn.sq_.data(), knn.idx_.size());
+      }
+      if (pos % kChunk == 0) progress.advance(std::min<std::int64_t>(kChunk, n - pos));
+    }
   }
 }
 

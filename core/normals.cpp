@@ -6,8 +6,6 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/knn.h"
-#include "core/parallel.h"
-#include "core/progress.h"
 
 namespace kitchenmap {
 namespace {
@@ -50,22 +48,13 @@ void fitPlane(const Cloud& cloud, const std::uint32_t* idx, std::size_t count, P
 }  // namespace
 
 void estimateNormals(Cloud& cloud, const NormalParams& params) {
-  const KnnIndex index(cloud);
-  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  const KnnIndex index(cloud, params.threads);
   const std::size_t k = static_cast<std::size_t>(std::max(params.neighbours, 3));
-  Progress progress("normals", cloud.size());
   // Only normal and curvature members are written, never the xyz that other threads' searches read.
-#pragma omp parallel num_threads(threadCount(params.threads))
-  {
-    std::vector<std::uint32_t> idx;
-    std::vector<float> sq;
-#pragma omp for schedule(dynamic, 2048)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const std::size_t found = index.neighbourhood(cloud[i].getVector3fMap(), k, static_cast<float>(params.radius), idx, sq);
-      fitPlane(cloud, idx.data(), found, cloud[i], params.viewpoint);
-      if ((i & 4095) == 0) progress.advance(4096);
-    }
-  }
+  forEachNeighbourhood(index, k, static_cast<float>(params.radius), params.threads, "normals",
+                       [&](std::size_t i, const std::uint32_t* idx, const float*, std::size_t found) {
+                         fitPlane(cloud, idx, found, cloud[i], params.viewpoint);
+                       });
 }
 
 }  // namespace kitchenmap

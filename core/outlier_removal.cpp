@@ -3,31 +3,21 @@
 #include <cmath>
 
 #include "core/knn.h"
-#include "core/parallel.h"
-#include "core/progress.h"
 
 namespace kitchenmap {
 namespace {
 
 // Mean distance of every point to its k nearest other points.
 std::vector<float> meanNeighbourDistances(const Cloud& cloud, std::size_t k, int threads) {
-  const KnnIndex index(cloud);
-  const std::int64_t n = static_cast<std::int64_t>(cloud.size());
+  const KnnIndex index(cloud, threads);
   std::vector<float> mean(cloud.size(), 0.0f);
-  Progress progress("outlier removal", cloud.size());
-#pragma omp parallel num_threads(threadCount(threads))
-  {
-    std::vector<std::uint32_t> idx(k + 1);
-    std::vector<float> sq(k + 1);
-#pragma omp for schedule(dynamic, 2048)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const std::size_t found = index.nearest(cloud[i].getVector3fMap(), k + 1, idx.data(), sq.data());
-      double sum = 0.0;
-      for (std::size_t j = 1; j < found; ++j) sum += std::sqrt(sq[j]);  // j = 0 is the point itself
-      mean[i] = found > 1 ? static_cast<float>(sum / double(found - 1)) : 0.0f;
-      if ((i & 4095) == 0) progress.advance(4096);
-    }
-  }
+  forEachNeighbourhood(index, k + 1, 0.0f, threads, "outlier removal",
+                       [&mean](std::size_t i, const std::uint32_t*, const float* sq, std::size_t found) {
+                         // The point itself adds its distance 0 (exactly, so the sum is PCL's).
+                         double sum = 0.0;
+                         for (std::size_t j = 0; j < found; ++j) sum += std::sqrt(sq[j]);
+                         mean[i] = found > 1 ? static_cast<float>(sum / double(found - 1)) : 0.0f;
+                       });
   return mean;
 }
 

@@ -1,0 +1,116 @@
+// Acquisition stage against PCL, side by side in one run: statistical outlier removal and normal
+// estimation on the same cloud with the same parameters. Prints time ratios and agreement.
+//
+//   build/bench/bench_acquisition [CLOUD] [--repeats N] [--threads N]
+#include <algorithm>
+#include <chrono>
+#include <utility>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+
+#include "core/cloud_io.h"
+#include "core/normals.h"
+#include "core/outlier_removal.h"
+
+namespace {
+using namespace kitchenmap;
+
+double secondsOf(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Runs ours and theirs alternately `repeats` times and keeps each one's fastest run: on a shared
+// machine, the minimum is the time least disturbed by other work, and alternating exposes both
+// to the same disturbances.
+std::pair<double, double> fastestAlternating(int repeats, const std::function<void()>& ours,
+                                             const std::function<void()>& theirs) {
+  double best_ours = 1e300, best_theirs = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    best_ours = std::min(best_ours, secondsOf(ours));
+    best_theirs = std::min(best_theirs, secondsOf(theirs));
+  }
+  return {best_ours, best_theirs};
+}
+
+void compareOutlierRemoval(const Cloud& cloud, int repeats, int threads) {
+  OutlierRemovalResult ours;
+  pcl::Indices kept;
+  const Cloud::Ptr shared = cloud.makeShared();
+  const auto [t_ours, t_pcl] = fastestAlternating(
+      repeats, [&] { ours = findStatisticalOutliers(cloud, {50, 1.0, threads}); },
+      [&] {
+        pcl::StatisticalOutlierRemoval<Point> sor;
+        sor.setInputCloud(shared);
+        sor.setMeanK(50);
+        sor.setStddevMulThresh(1.0);
+        sor.filter(kept);
+      });
+  std::vector<bool> pcl_inlier(cloud.size(), false);
+  for (int i : kept) pcl_inlier[i] = true;
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) differing += pcl_inlier[i] != ours.inlier[i];
+  std::printf("outlier removal (k=50, d=1.0, %d threads; PCL's is serial)\n  ours %7.3f s  PCL StatisticalOutlierRemoval %7.3f s  ratio %.3f  "
+              "kept ours %zu PCL %zu  points differing %zu\n",
+              threads, t_ours, t_pcl, t_ours / t_pcl, ours.kept, kept.size(), differing);
+}
+
+void compareNormals(const Cloud& cloud, int repeats, int threads) {
+  Cloud ours = cloud;
+  NormalParams params;
+  params.neighbours = 20;
+  params.threads = threads;
+  pcl::PointCloud<pcl::Normal> theirs;
+  const Cloud::Ptr shared = cloud.makeShared();
+  const auto [t_ours, t_pcl] = fastestAlternating(
+      repeats, [&] { estimateNormals(ours, params); },
+      [&] {
+        pcl::NormalEstimationOMP<Point, pcl::Normal> ne(threads);
+        ne.setInputCloud(shared);
+        ne.setKSearch(20);
+        ne.compute(theirs);
+      });
+  double angle_sum = 0, curvature_sum = 0;
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!std::isfinite(theirs[i].normal_x) || !std::isfinite(ours[i].normal_x)) continue;
+    const float dot = std::abs(ours[i].getNormalVector3fMap().dot(theirs[i].getNormalVector3fMap()));
+    angle_sum += std::acos(std::min(1.0f, dot)) * 180.0 / M_PI;
+    curvature_sum += std::abs(ours[i].curvature - theirs[i].curvature);
+    ++compared;
+  }
+  std::printf("normals (k=20, %d threads each)\n  ours %7.3f s  PCL NormalEstimationOMP       %7.3f s  ratio %.3f  "
+              "mean angle difference %.4f deg  mean curvature difference %.2e\n",
+              threads, t_ours, t_pcl, t_ours / t_pcl, angle_sum / double(compared), curvature_sum / double(compared));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path = std::string(KITCHENMAP_SHARED_DATA) + "/real/table_scene_lms400.pcd";
+  int repeats = 5;
+  int threads = 2;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::max(1, std::atoi(argv[++i]));
+    else path = argv[i];
+  }
+  try {
+    const CloudData data = readCloud(path);
+    std::printf("cloud %s: %zu points; fastest of %d alternating runs each\n", path.c_str(), data.size(), repeats);
+    compareOutlierRemoval(data.cloud, repeats, threads);
+    compareNormals(data.cloud, repeats, threads);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_acquisition: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
