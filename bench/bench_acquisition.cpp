@@ -96,7 +96,7 @@ void compareNormals(const Cloud& cloud, int repeats, int threads) {
 
 int main(int argc, char** argv) {
   std::string path = std::string(KITCHENMAP_SHARED_DATA) + "/real/table_scene_lms400.pcd";
-  int repeats = 5;
+  int repeats = 9;
   int threads = 2;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));

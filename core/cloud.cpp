@@ -2,13 +2,18 @@
 
 namespace kitchenmap {
 
-CloudData selectPoints(const CloudData& data, const std::vector<std::uint32_t>& indices) {
+CloudData emptyLike(const CloudData& data) {
   CloudData out;
   out.fields = data.fields;
   out.width = data.width;
   out.height = data.height;
   out.dropped_nonfinite = data.dropped_nonfinite;
   out.file_fields = data.file_fields;
+  return out;
+}
+
+CloudData selectPoints(const CloudData& data, const std::vector<std::uint32_t>& indices) {
+  CloudData out = emptyLike(data);
   out.cloud.reserve(indices.size());
   out.file_index.reserve(indices.size());
   for (std::uint32_t i : indices) {

@@ -40,6 +40,9 @@ struct CloudData {
   std::size_t filePointCount() const { return std::size_t(width) * height; }
 };
 
+// No points, but the same fields and file provenance as `data`.
+CloudData emptyLike(const CloudData& data);
+
 // Keeps the points whose flag is set, with their attributes and file positions.
 CloudData selectPoints(const CloudData& data, const std::vector<bool>& keep);
 CloudData selectPoints(const CloudData& data, const std::vector<std::uint32_t>& indices);

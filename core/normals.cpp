@@ -25,17 +25,23 @@ void fitPlane(const Cloud& cloud, const std::uint32_t* idx, std::size_t count, P
     setNormal(out, Eigen::Vector3f::Constant(nan), nan);
     return;
   }
-  // Coordinates relative to the query point keep the double sums well conditioned.
-  const Eigen::Vector3d origin = out.getVector3fMap().cast<double>();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  // Coordinates relative to the query point keep the double sums well conditioned; the six
+  // distinct second moments are summed by hand (the 3x3 outer product would do nine).
+  const double ox = out.x, oy = out.y, oz = out.z;
+  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   for (std::size_t j = 0; j < count; ++j) {
-    const Eigen::Vector3d d = cloud[idx[j]].getVector3fMap().cast<double>() - origin;
-    sum += d;
-    sum_sq.noalias() += d * d.transpose();
+    const Point& p = cloud[idx[j]];
+    const double x = p.x - ox, y = p.y - oy, z = p.z - oz;
+    sx += x, sy += y, sz += z;
+    sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
   }
-  const Eigen::Vector3d mean = sum / double(count);
-  const Eigen::Matrix3d covariance = sum_sq / double(count) - mean * mean.transpose();
+  const double inv = 1.0 / double(count);
+  const double mx = sx * inv, my = sy * inv, mz = sz * inv;
+  const double cxy = sxy * inv - mx * my, cxz = sxz * inv - mx * mz, cyz = syz * inv - my * mz;
+  Eigen::Matrix3d covariance;
+  covariance << sxx * inv - mx * mx, cxy, cxz,  //
+      cxy, syy * inv - my * my, cyz,            //
+      cxz, cyz, szz * inv - mz * mz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(covariance);
   const Eigen::Vector3d eig = solver.eigenvalues();  // ascending

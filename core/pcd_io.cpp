@@ -65,13 +65,9 @@ PcdHeader parseHeader(const std::string& path, const std::string& bytes) {
   PcdHeader h;
   std::vector<std::string> names, sizes, types, counts;
   bool have_width = false, have_points = false;
-  std::size_t pos = 0;
-  while (pos < bytes.size()) {
-    std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    const std::string line = bytes.substr(pos, eol - pos);
-    pos = std::min(eol + 1, bytes.size());
-    const std::vector<std::string> w = detail::splitWords(line);
+  detail::LineCursor lines(bytes, 0);
+  std::vector<std::string> w;
+  while (lines.next(w)) {
     if (w.empty() || w[0][0] == '#') continue;
     const std::string& key = w[0];
     const std::vector<std::string> args(w.begin() + 1, w.end());
@@ -85,10 +81,10 @@ PcdHeader parseHeader(const std::string& path, const std::string& bytes) {
     else if (key == "POINTS" && args.size() == 1) { h.points = parseCount(path, key, args[0]); have_points = true; }
     else if (key == "DATA" && args.size() == 1) {
       h.data = args[0];
-      h.data_start = pos;
+      h.data_start = lines.offset();
       break;
     } else {
-      throw InputError(path, "not a valid PCD file (unexpected header line '" + line.substr(0, 40) + "')");
+      throw InputError(path, "not a valid PCD file (unexpected header line starting with '" + key.substr(0, 30) + "')");
     }
   }
   if (h.data.empty()) throw InputError(path, "not a valid PCD file (no DATA line in the header)");
@@ -170,13 +166,10 @@ std::vector<double> parseAsciiValues(const std::string& path, const PcdHeader& h
   for (const PcdField& f : h.fields) per_point += f.count;
   std::vector<double> values;
   values.reserve(h.points * per_point);
-  std::size_t pos = h.data_start, line_no = 0, rows = 0;
-  while (pos < bytes.size()) {
-    std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    const std::vector<std::string> w = detail::splitWords(bytes.substr(pos, eol - pos));
-    pos = eol + 1;
-    ++line_no;
+  std::size_t rows = 0;
+  detail::LineCursor lines(bytes, h.data_start);
+  std::vector<std::string> w;
+  while (lines.next(w)) {
     if (w.empty()) continue;
     if (rows == h.points) throw InputError(path, "more data rows than the header's POINTS " + std::to_string(h.points));
     if (w.size() != per_point)

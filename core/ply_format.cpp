@@ -90,13 +90,10 @@ PlyProperty parseProperty(const std::string& path, const std::vector<std::string
 }
 
 std::size_t parseHeader(const std::string& path, const std::string& bytes, PlyData& ply) {
-  std::size_t pos = 0;
+  detail::LineCursor lines(bytes, 0);
+  std::vector<std::string> w;
   bool first = true;
-  while (pos < bytes.size()) {
-    std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) break;
-    const std::vector<std::string> w = detail::splitWords(bytes.substr(pos, eol - pos));
-    pos = eol + 1;
+  while (lines.next(w)) {
     if (first) {
       if (w.size() != 1 || w[0] != "ply") throw InputError(path, "not a PLY file (no 'ply' magic line)");
       first = false;
@@ -120,7 +117,7 @@ std::size_t parseHeader(const std::string& path, const std::string& bytes, PlyDa
       ply.elements.back().properties.push_back(parseProperty(path, w));
     } else if (w[0] == "end_header") {
       if (ply.format.empty()) throw InputError(path, "malformed PLY header: no format line");
-      return pos;
+      return lines.offset();
     } else {
       throw InputError(path, "malformed PLY header: unexpected line starting with '" + w[0] + "'");
     }

@@ -68,11 +68,7 @@ CloudData reduceToVoxelCentroids(const CloudData& in, const VoxelParams& params)
   std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
     return std::tie(a.first[2], a.first[1], a.first[0], a.second) < std::tie(b.first[2], b.first[1], b.first[0], b.second);
   });
-  CloudData out;
-  out.fields = in.fields;
-  out.file_fields = in.file_fields;
-  out.width = in.width;
-  out.height = in.height;
+  CloudData out = emptyLike(in);
   for (std::size_t begin = 0; begin < keyed.size();) {
     Accumulator a;
     std::size_t end = begin;

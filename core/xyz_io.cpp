@@ -11,13 +11,10 @@ namespace {
 
 std::vector<std::vector<double>> parseRows(const std::string& path, const std::string& bytes) {
   std::vector<std::vector<double>> rows;
-  std::size_t pos = 0, line_no = 0;
-  while (pos < bytes.size()) {
-    std::size_t eol = bytes.find('\n', pos);
-    if (eol == std::string::npos) eol = bytes.size();
-    const std::vector<std::string> words = detail::splitWords(bytes.substr(pos, eol - pos));
-    pos = eol + 1;
-    ++line_no;
+  detail::LineCursor lines(bytes, 0);
+  std::vector<std::string> words;
+  while (lines.next(words)) {
+    const std::size_t line_no = lines.lineNumber();
     if (words.empty() || words[0][0] == '#') continue;
     std::vector<double> row;
     for (const std::string& w : words) {

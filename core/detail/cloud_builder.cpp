@@ -1,5 +1,6 @@
 #include "core/detail/cloud_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -73,6 +74,16 @@ std::vector<std::string> splitWords(const std::string& line) {
   }
   if (!word.empty()) words.push_back(std::move(word));
   return words;
+}
+
+bool LineCursor::next(std::vector<std::string>& words) {
+  if (pos_ >= bytes_.size()) return false;
+  std::size_t eol = bytes_.find('\n', pos_);
+  if (eol == std::string::npos) eol = bytes_.size();
+  words = splitWords(bytes_.substr(pos_, eol - pos_));
+  pos_ = std::min(eol + 1, bytes_.size());
+  ++line_;
+  return true;
 }
 
 }  // namespace kitchenmap::detail

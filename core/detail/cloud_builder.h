@@ -39,4 +39,19 @@ class CloudBuilder {
 // Splits a text line on blanks, tabs, commas and a trailing '\r'.
 std::vector<std::string> splitWords(const std::string& line);
 
+// Reads text one line at a time from a start offset, split into words.
+class LineCursor {
+ public:
+  LineCursor(const std::string& bytes, std::size_t start) : bytes_(bytes), pos_(start) {}
+  // The next line's words (possibly none); false at the end of the text.
+  bool next(std::vector<std::string>& words);
+  std::size_t lineNumber() const { return line_; }  // of the line last read, from 1
+  std::size_t offset() const { return pos_; }       // just past the line last read
+
+ private:
+  const std::string& bytes_;
+  std::size_t pos_;
+  std::size_t line_ = 0;
+};
+
 }  // namespace kitchenmap::detail

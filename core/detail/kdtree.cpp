@@ -27,15 +27,24 @@ struct KdTree::Search {
 
   void keepNearest() {
     if (found.size() <= k) return;
-    std::nth_element(found.begin(), found.begin() + (k - 1), found.end());
+    std::nth_element(found.begin(), found.begin() + (k - 1), found.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     found.resize(k);
     kth = found.back().first;
   }
 };
 
+// Building works on a packed copy of the points, 16 bytes each, so that the selections that
+// split every node move contiguous memory instead of chasing indices into the cloud.
+struct KdTree::Entry {
+  float p[3];
+  std::uint32_t index;
+};
+
 KdTree::KdTree(const Cloud& cloud, int threads) : order_(cloud.size()) {
-  for (std::size_t i = 0; i < cloud.size(); ++i) order_[i] = static_cast<std::uint32_t>(i);
   if (cloud.empty()) return;
+  std::vector<Entry> entries(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) entries[i] = {{cloud[i].x, cloud[i].y, cloud[i].z}, static_cast<std::uint32_t>(i)};
   // Median splits make the shape depend on the point count alone, so every node has a fixed
   // slot (children of i at 2i + 1 and 2i + 2) and subtrees can be built in parallel.
   // Subtrees at level `depth` hold at most kLeafSize + 1 points, so leaves lie at level
@@ -45,18 +54,19 @@ KdTree::KdTree(const Cloud& cloud, int threads) : order_(cloud.size()) {
   nodes_.resize((std::size_t(4) << depth) - 1);
 #pragma omp parallel num_threads(threadCount(threads))
 #pragma omp single
-  build(0, 0, static_cast<std::uint32_t>(cloud.size()), cloud, 0);
+  build(0, entries.data(), 0, static_cast<std::uint32_t>(entries.size()), 0);
   x_.resize(cloud.size());
   y_.resize(cloud.size());
   z_.resize(cloud.size());
-  for (std::size_t i = 0; i < order_.size(); ++i) {
-    x_[i] = cloud[order_[i]].x;
-    y_[i] = cloud[order_[i]].y;
-    z_[i] = cloud[order_[i]].z;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    x_[i] = entries[i].p[0];
+    y_[i] = entries[i].p[1];
+    z_[i] = entries[i].p[2];
+    order_[i] = entries[i].index;
   }
 }
 
-void KdTree::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, const Cloud& cloud, int depth) {
+void KdTree::build(std::uint32_t node, Entry* entries, std::uint32_t begin, std::uint32_t end, int depth) {
   Node& self = nodes_[node];
   if (end - begin <= kLeafSize) {
     self.axis = kLeaf;
@@ -64,28 +74,29 @@ void KdTree::build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, c
     self.end = end;
     return;
   }
-  Eigen::Vector3f lo = cloud[order_[begin]].getVector3fMap(), hi = lo;
-  for (std::uint32_t i = begin + 1; i < end; ++i) {
-    lo = lo.cwiseMin(cloud[order_[i]].getVector3fMap());
-    hi = hi.cwiseMax(cloud[order_[i]].getVector3fMap());
-  }
-  int axis;
-  (hi - lo).maxCoeff(&axis);
+  float lo[3] = {entries[begin].p[0], entries[begin].p[1], entries[begin].p[2]};
+  float hi[3] = {lo[0], lo[1], lo[2]};
+  for (std::uint32_t i = begin + 1; i < end; ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], entries[i].p[a]);
+      hi[a] = std::max(hi[a], entries[i].p[a]);
+    }
+  const int axis = (hi[0] - lo[0] >= hi[1] - lo[1]) ? (hi[0] - lo[0] >= hi[2] - lo[2] ? 0 : 2) : (hi[1] - lo[1] >= hi[2] - lo[2] ? 1 : 2);
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&cloud, axis](std::uint32_t a, std::uint32_t b) { return cloud[a].data[axis] < cloud[b].data[axis]; });
+  std::nth_element(entries + begin, entries + mid, entries + end,
+                   [axis](const Entry& a, const Entry& b) { return a.p[axis] < b.p[axis]; });
   // Points before mid are <= the split and points from mid on are >= it.
   self.axis = static_cast<std::uint32_t>(axis);
-  self.split = cloud[order_[mid]].data[axis];
+  self.split = entries[mid].p[axis];
   constexpr int kTaskDepth = 4;  // 16 subtrees are enough to keep 2-8 threads busy
   if (depth >= kTaskDepth) {
-    build(2 * node + 1, begin, mid, cloud, depth + 1);
-    build(2 * node + 2, mid, end, cloud, depth + 1);
+    build(2 * node + 1, entries, begin, mid, depth + 1);
+    build(2 * node + 2, entries, mid, end, depth + 1);
     return;
   }
-#pragma omp task shared(cloud)
-  build(2 * node + 1, begin, mid, cloud, depth + 1);
-  build(2 * node + 2, mid, end, cloud, depth + 1);
+#pragma omp task
+  build(2 * node + 1, entries, begin, mid, depth + 1);
+  build(2 * node + 2, entries, mid, end, depth + 1);
 #pragma omp taskwait
 }
 

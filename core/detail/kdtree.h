@@ -43,8 +43,9 @@ class KdTree {
   };
   static constexpr std::uint32_t kLeaf = 3;
   struct Search;
+  struct Entry;
 
-  void build(std::uint32_t node, std::uint32_t begin, std::uint32_t end, const Cloud& cloud, int depth);
+  void build(std::uint32_t node, Entry* entries, std::uint32_t begin, std::uint32_t end, int depth);
   void searchNearest(std::uint32_t node, Search& s, float min_sq, float* offsets) const;
   void searchRadius(std::uint32_t node, const float* q, float squared_radius,
                     std::vector<std::pair<std::uint32_t, float>>& out) const;
