@@ -12,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include <pcl/features/boundary.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 
 #include "core/cloud_io.h"
+#include "core/features.h"
 #include "core/normals.h"
 #include "core/outlier_removal.h"
 
@@ -92,6 +94,40 @@ void compareNormals(const Cloud& cloud, int repeats, int threads) {
               threads, t_ours, t_pcl, t_ours / t_pcl, angle_sum / double(compared), curvature_sum / double(compared));
 }
 
+// Boundary flags on the same cloud with the same normals and neighbourhoods (k = 20, angle
+// threshold pi/2), against PCL's BoundaryEstimation.
+void compareBoundaries(const Cloud& cloud, int repeats, int threads) {
+  Cloud with_normals = cloud;
+  NormalParams normal_params;
+  normal_params.threads = threads;
+  estimateNormals(with_normals, normal_params);
+  BoundaryParams params;
+  params.threads = threads;
+  std::vector<bool> ours;
+  pcl::PointCloud<pcl::Boundary> theirs;
+  const Cloud::Ptr shared = with_normals.makeShared();
+  const auto [t_ours, t_pcl] = fastestAlternating(
+      repeats, [&] { ours = findBoundaryPoints(with_normals, params); },
+      [&] {
+        pcl::BoundaryEstimation<Point, Point, pcl::Boundary> be;
+        be.setInputCloud(shared);
+        be.setInputNormals(shared);
+        be.setKSearch(20);
+        be.setAngleThreshold(static_cast<float>(params.angle_threshold));
+        be.compute(theirs);
+      });
+  std::size_t ours_count = 0, pcl_count = 0, same = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const bool p = theirs[i].boundary_point != 0;
+    ours_count += ours[i];
+    pcl_count += p;
+    same += ours[i] == p;
+  }
+  std::printf("boundary points (k=20, pi/2; ours %d threads, PCL's BoundaryEstimation serial)\n  ours %7.3f s  PCL %7.3f s  "
+              "ratio %.3f  flagged ours %zu PCL %zu  agreement %.4f\n",
+              threads, t_ours, t_pcl, t_ours / t_pcl, ours_count, pcl_count, double(same) / double(cloud.size()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,6 +144,7 @@ int main(int argc, char** argv) {
     std::printf("cloud %s: %zu points; fastest of %d alternating runs each\n", path.c_str(), data.size(), repeats);
     compareOutlierRemoval(data.cloud, repeats, threads);
     compareNormals(data.cloud, repeats, threads);
+    compareBoundaries(data.cloud, std::max(1, repeats / 3), threads);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_acquisition: %s\n", e.what());
     return 2;
