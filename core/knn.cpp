@@ -20,7 +20,6 @@ KnnIndex::~KnnIndex() = default;
 
 std::size_t KnnIndex::size() const { return impl_->cloud.size(); }
 const Cloud& KnnIndex::cloud() const { return impl_->cloud; }
-const std::vector<std::uint32_t>& KnnIndex::spatialOrder() const { return impl_->tree.order(); }
 
 std::size_t KnnIndex::nearest(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices,
                               float* squared_distances) const {
@@ -34,13 +33,6 @@ void KnnIndex::nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<
   const std::size_t found = nearest(query, k, indices.data(), squared_distances.data());
   indices.resize(found);
   squared_distances.resize(found);
-}
-
-std::size_t KnnIndex::neighbourhood(const Eigen::Vector3f& query, std::size_t k, float radius,
-                                   std::vector<std::uint32_t>& indices, std::vector<float>& squared_distances) const {
-  if (radius > 0) withinRadius(query, radius, indices, squared_distances);
-  else nearest(query, k, indices, squared_distances);
-  return indices.size();
 }
 
 void KnnIndex::withinRadius(const Eigen::Vector3f& query, float radius, std::vector<std::uint32_t>& indices,

@@ -30,17 +30,10 @@ class KnnIndex {
   void nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<std::uint32_t>& indices,
                std::vector<float>& squared_distances) const;
 
-  // A local neighbourhood: the k nearest points when radius <= 0, else all points within radius.
-  // Resizes the vectors to what was found, and returns that count. Thread-safe.
-  std::size_t neighbourhood(const Eigen::Vector3f& query, std::size_t k, float radius, std::vector<std::uint32_t>& indices,
-                            std::vector<float>& squared_distances) const;
-
   // All points within `radius` of `query`, nearest first. Thread-safe.
   void withinRadius(const Eigen::Vector3f& query, float radius, std::vector<std::uint32_t>& indices,
                     std::vector<float>& squared_distances) const;
 
-  // The indexed points in the tree's order, in which consecutive points lie close together.
-  const std::vector<std::uint32_t>& spatialOrder() const;
   const Cloud& cloud() const;
 
  private:

@@ -9,7 +9,6 @@ constexpr auto kPrintInterval = std::chrono::milliseconds(500);
 }  // namespace
 
 void setProgressEnabled(bool enabled) { g_enabled = enabled; }
-bool progressEnabled() { return g_enabled; }
 
 Progress::Progress(std::string stage, std::size_t total)
     : stage_(std::move(stage)), total_(total), start_(std::chrono::steady_clock::now()), last_print_(start_) {}

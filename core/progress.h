@@ -10,7 +10,6 @@
 namespace kitchenmap {
 
 void setProgressEnabled(bool enabled);
-bool progressEnabled();
 
 class Progress {
  public:

@@ -103,6 +103,4 @@ Session readSession(const std::string& directory) {
 
 Scan loadScan(const ScanEntry& entry) { return {entry, readCloud(entry.path)}; }
 
-const char* toString(FrontState state) { return state == FrontState::Open ? "open" : "closed"; }
-
 }  // namespace kitchenmap

@@ -38,6 +38,4 @@ Session readSession(const std::string& directory);
 
 Scan loadScan(const ScanEntry& entry);
 
-const char* toString(FrontState state);
-
 }  // namespace kitchenmap
