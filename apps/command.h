@@ -40,6 +40,7 @@ void addFeaturesCommand(CLI::App& app, Run& run);
 void addReduceCommand(CLI::App& app, Run& run);
 void addAlignPcaCommand(CLI::App& app, Run& run);
 void addAcquireCommand(CLI::App& app, Run& run);
+void addResampleCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.
 std::string defaultSessionDirectory();

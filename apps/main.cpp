@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app::addReduceCommand(app, run);
   app::addAlignPcaCommand(app, run);
   app::addAcquireCommand(app, run);
+  app::addResampleCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

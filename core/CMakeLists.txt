@@ -22,6 +22,7 @@ add_library(kitchenmap_core
   progress.cpp
   session.cpp
   voxel_reduction.cpp
+  weighted_ransac.cpp
   xyz_io.cpp
 )
 target_include_directories(kitchenmap_core PUBLIC ${PROJECT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})

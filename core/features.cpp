@@ -6,32 +6,6 @@
 #include "core/knn.h"
 
 namespace kitchenmap {
-namespace {
-
-// The largest angle between consecutive neighbour directions projected on the tangent plane.
-double largestAngleGap(const Cloud& cloud, std::size_t self, const std::uint32_t* idx, std::size_t count,
-                       std::vector<double>& angles) {
-  const Eigen::Vector3f p = cloud[self].getVector3fMap();
-  const Eigen::Vector3f n = cloud[self].getNormalVector3fMap();
-  const Eigen::Vector3f u = n.unitOrthogonal();
-  const Eigen::Vector3f v = n.cross(u);
-  angles.clear();
-  for (std::size_t j = 0; j < count; ++j) {
-    if (idx[j] == self) continue;
-    const Eigen::Vector3f d = cloud[idx[j]].getVector3fMap() - p;
-    const float du = d.dot(u), dv = d.dot(v);
-    if (du == 0 && dv == 0) continue;
-    angles.push_back(std::atan2(dv, du));
-  }
-  if (angles.size() < 2) return 2 * M_PI;
-  std::sort(angles.begin(), angles.end());
-  double gap = angles.front() + 2 * M_PI - angles.back();
-  for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
-  return gap;
-}
-
-}  // namespace
-
 std::vector<bool> findBoundaryPoints(const Cloud& cloud, const BoundaryParams& params) {
   const KnnIndex index(cloud, params.threads);
   const std::size_t k = static_cast<std::size_t>(std::max(params.neighbours, 3));
@@ -39,8 +13,13 @@ std::vector<bool> findBoundaryPoints(const Cloud& cloud, const BoundaryParams& p
   forEachNeighbourhood(index, k, static_cast<float>(params.radius), params.threads, "boundary points",
                        [&](std::size_t i, const std::uint32_t* idx, const float*, std::size_t found) {
                          if (!std::isfinite(cloud[i].normal_x)) return;
-                         thread_local std::vector<double> angles;
-                         boundary[i] = largestAngleGap(cloud, i, idx, found, angles) > params.angle_threshold;
+                         thread_local std::vector<Eigen::Vector3d> offsets;
+                         offsets.clear();
+                         const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+                         for (std::size_t j = 0; j < found; ++j)
+                           if (idx[j] != i) offsets.push_back(cloud[idx[j]].getVector3fMap().cast<double>() - p);
+                         const Eigen::Vector3d n = cloud[i].getNormalVector3fMap().cast<double>();
+                         boundary[i] = largestAngleGap(n, offsets) > params.angle_threshold;
                        });
   return std::vector<bool>(boundary.begin(), boundary.end());
 }
@@ -66,5 +45,21 @@ EdgeResult findEdgePoints(const Cloud& cloud, const EdgeParams& params) {
 }
 
 std::size_t countSet(const std::vector<bool>& flags) { return std::count(flags.begin(), flags.end(), true); }
+
+double largestAngleGap(const Eigen::Vector3d& normal, const std::vector<Eigen::Vector3d>& offsets) {
+  const Eigen::Vector3d u = normal.unitOrthogonal();
+  const Eigen::Vector3d v = normal.cross(u);
+  thread_local std::vector<double> angles;
+  angles.clear();
+  for (const Eigen::Vector3d& d : offsets) {
+    const double du = d.dot(u), dv = d.dot(v);
+    if (du != 0 || dv != 0) angles.push_back(std::atan2(dv, du));
+  }
+  if (angles.size() < 2) return 2 * M_PI;
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2 * M_PI - angles.back();
+  for (std::size_t j = 1; j < angles.size(); ++j) gap = std::max(gap, angles[j] - angles[j - 1]);
+  return gap;
+}
 
 }  // namespace kitchenmap

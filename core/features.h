@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/cloud.h"
 
 namespace kitchenmap {
@@ -32,5 +34,10 @@ struct EdgeResult {
 EdgeResult findEdgePoints(const Cloud& cloud, const EdgeParams& params);
 
 std::size_t countSet(const std::vector<bool>& flags);
+
+// The largest angle (radians) between consecutive directions of `offsets` (from a point to its
+// neighbours) projected on the plane with unit `normal`; 2 pi when fewer than two neighbours lie
+// off the normal's line. Small: the point is surrounded; large: it lies on a border.
+double largestAngleGap(const Eigen::Vector3d& normal, const std::vector<Eigen::Vector3d>& offsets);
 
 }  // namespace kitchenmap

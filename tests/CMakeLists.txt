@@ -25,6 +25,10 @@ target_link_libraries(test_core PRIVATE kitchenmap_test_support GTest::gtest_mai
   pcl_filters pcl_features pcl_kdtree pcl_search)
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
+add_executable(test_resampling resampling/test_rmls.cpp)
+target_link_libraries(test_resampling PRIVATE kitchenmap_test_support kitchenmap_resampling kitchenmap_simulation GTest::gtest_main)
+gtest_discover_tests(test_resampling DISCOVERY_TIMEOUT 60)
+
 add_executable(test_apps apps/test_cli.cpp)
 target_compile_definitions(test_apps PRIVATE KITCHENMAP_EXE="$<TARGET_FILE:kitchenmap>")
 target_link_libraries(test_apps PRIVATE kitchenmap_test_support GTest::gtest_main)

@@ -1,0 +1,136 @@
+// RMLS against PCL's MovingLeastSquares on surfaces of known geometry, side by side in one run:
+// error to the true surface (RMS, 95th percentile), coverage within 2 steps, and time.
+//
+//   build/bench/bench_rmls [--step S] [--repeats N]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
+
+#include "resampling/rmls.h"
+#include "simulation/surfaces.h"
+
+namespace {
+using namespace kitchenmap;
+
+double secondsOf(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+CloudData asCloudData(const Cloud& c) {
+  CloudData d;
+  d.cloud = c;
+  d.width = static_cast<std::uint32_t>(c.size());
+  d.height = 1;
+  d.file_index.resize(c.size());
+  return d;
+}
+
+Cloud pclMls(const Cloud& input, double radius, pcl::MovingLeastSquares<Point, Point>::UpsamplingMethod method, double step) {
+  pcl::MovingLeastSquares<Point, Point> mls;
+  mls.setInputCloud(input.makeShared());
+  mls.setSearchMethod(pcl::search::KdTree<Point>::Ptr(new pcl::search::KdTree<Point>));
+  mls.setSearchRadius(radius);
+  mls.setPolynomialOrder(2);
+  mls.setComputeNormals(true);
+  mls.setNumberOfThreads(2);
+  mls.setUpsamplingMethod(method);
+  if (method == pcl::MovingLeastSquares<Point, Point>::SAMPLE_LOCAL_PLANE) {
+    mls.setUpsamplingRadius(step);
+    mls.setUpsamplingStepSize(step / 2);
+  }
+  if (method == pcl::MovingLeastSquares<Point, Point>::VOXEL_GRID_DILATION) {
+    mls.setDilationVoxelSize(static_cast<float>(step));
+    mls.setDilationIterations(2);
+  }
+  Cloud out;
+  mls.process(out);
+  return out;
+}
+
+struct Row {
+  const char* method;
+  SurfaceError error;
+  double seconds;
+  std::size_t points;
+};
+
+void printRow(const Row& r) {
+  std::printf("    %-30s rms %6.3f mm  p95 %6.3f mm  coverage %6.2f%%  points %7zu  %7.3f s\n", r.method, r.error.rms * 1e3,
+              r.error.p95 * 1e3, 100 * r.error.coverage, r.points, r.seconds);
+}
+
+void runCase(const AnalyticSurface& surface, const char* name, const SurfaceSampling& sampling, double step, int repeats) {
+  const SampledSurface input = sampleSurface(surface, sampling);
+  const std::vector<Eigen::Vector3d> reference = referencePoints(surface, 0.002, 11);
+  RmlsParams params;
+  params.step = step;
+  params.threads = 2;
+  params.fill_holes = false;
+  RmlsResult ours;
+  double t_ours = 1e300, t_pcl = 1e300, t_holes = 1e300;
+  Cloud theirs;
+  for (int i = 0; i < repeats; ++i) {
+    t_ours = std::min(t_ours, secondsOf([&] { ours = resampleRmls(asCloudData(input.cloud), params); }));
+    t_pcl = std::min(t_pcl, secondsOf([&] { theirs = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::NONE, step); }));
+  }
+  params.fill_holes = true;
+  RmlsResult filled;
+  for (int i = 0; i < repeats; ++i) t_holes = std::min(t_holes, secondsOf([&] { filled = resampleRmls(asCloudData(input.cloud), params); }));
+  Cloud local_plane, dilation;
+  const double t_local = secondsOf([&] { local_plane = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::SAMPLE_LOCAL_PLANE, step); });
+  const double t_dilation = secondsOf([&] { dilation = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::VOXEL_GRID_DILATION, step); });
+  const double coverage_distance = 2 * step;
+  const Row rows[] = {
+      {"input", measureAgainst(surface, input.cloud, reference, coverage_distance), 0, input.cloud.size()},
+      {"RMLS (no hole filling)", measureAgainst(surface, ours.cloud.cloud, reference, coverage_distance), t_ours, ours.cloud.size()},
+      {"RMLS", measureAgainst(surface, filled.cloud.cloud, reference, coverage_distance), t_holes, filled.cloud.size()},
+      {"PCL MLS (no upsampling)", measureAgainst(surface, theirs, reference, coverage_distance), t_pcl, theirs.size()},
+      {"PCL MLS SAMPLE_LOCAL_PLANE", measureAgainst(surface, local_plane, reference, coverage_distance), t_local, local_plane.size()},
+      {"PCL MLS VOXEL_GRID_DILATION", measureAgainst(surface, dilation, reference, coverage_distance), t_dilation, dilation.size()}};
+  std::printf("  %s, %s (radius %.1f mm, h %.1f mm)\n", surface.name().c_str(), name, ours.radius * 1e3, ours.h * 1e3);
+  for (const Row& r : rows) printRow(r);
+  std::printf("    ratios vs PCL MLS (no upsampling): rms %.3f  time (no hole filling) %.3f\n", rows[1].error.rms / rows[3].error.rms,
+              t_ours / t_pcl);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double step = 0.005;
+  int repeats = 3;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--step") && i + 1 < argc) step = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+  }
+  const std::unique_ptr<AnalyticSurface> surfaces[] = {makePlanePatch(0.3), makeSphere(0.1), makeCylinder(0.05, 0.2)};
+  struct Noise {
+    const char* name;
+    double noise, sparse, clustered;
+    int holes;
+  };
+  const Noise cases[] = {{"clean, noise 2 mm", 0.002, 0, 0, 0},
+                         {"noise 1 mm + 10% sparse outliers", 0.001, 0.10, 0, 0},
+                         {"noise 1 mm + 30% clustered outliers", 0.001, 0, 0.30, 0},
+                         {"noise 1 mm + 4 holes of 5 steps", 0.001, 0, 0, 4}};
+  std::printf("step %.1f mm, spacing 2 mm, fastest of %d runs, 2 threads each\n", step * 1e3, repeats);
+  for (const auto& surface : surfaces)
+    for (const Noise& c : cases) {
+      SurfaceSampling s;
+      s.noise_stddev = c.noise;
+      s.sparse_outliers = c.sparse;
+      s.clustered_outliers = c.clustered;
+      s.holes = c.holes;
+      s.hole_diameter = 5 * step;
+      runCase(*surface, c.name, s, step, repeats);
+    }
+  return 0;
+}

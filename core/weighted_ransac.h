@@ -1,0 +1,40 @@
+#pragma once
+// Weighted RANSAC (WRANSAC) plane fitting, the robust estimator that RMLS and environment
+// modelling share. Each point carries a weight (e.g. Gaussian in its distance to a query, or its
+// planarity); samples are drawn in proportion to the weights, and a hypothesis scores the
+// weighted closeness of the points near it, sum of w * (1 - (d / t)^2) over d < t, so that
+// near, heavy points count most. The number of iterations follows from the inlier share found so
+// far and the wanted confidence. Tolerates about half the weight being outliers.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/random.h"
+
+namespace kitchenmap {
+
+struct WeightedRansacParams {
+  double inlier_distance = 0.01;  // t: largest point-to-plane distance of an inlier (caller's unit)
+  double confidence = 0.99;       // wanted probability of drawing one all-inlier sample
+  int min_iterations = 10;
+  int max_iterations = 200;
+};
+
+struct WeightedPlaneFit {
+  bool ok = false;                        // false: fewer than 3 usable points, or all collinear
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // weighted centroid of the inliers
+  double curvature = 0;                   // lambda_min / sum of the inliers' weighted covariance
+  std::vector<std::uint32_t> inliers;     // positions in the input arrays
+  double inlier_weight_share = 0;         // inlier weight / total weight
+  int iterations = 0;
+};
+
+// Fits a plane to points[0..n) with weights[0..n) (non-negative). The best hypothesis is refined
+// by weighted PCA of its inliers, whose set is then taken again against the refined plane.
+WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,
+                                        const WeightedRansacParams& params, Random& random);
+
+}  // namespace kitchenmap

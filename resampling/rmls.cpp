@@ -1,0 +1,403 @@
+#include "resampling/rmls.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include <Eigen/Cholesky>
+
+#include "core/errors.h"
+#include "core/features.h"
+#include "core/knn.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/weighted_ransac.h"
+
+namespace kitchenmap {
+namespace {
+
+// Coordinates normalised by the bounding-box diagonal: p' = (p - min) / scale.
+struct Normalisation {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  double scale = 1;
+  Eigen::Vector3d toUnit(const Eigen::Vector3d& p) const { return (p - min) / scale; }
+  Eigen::Vector3d toWorld(const Eigen::Vector3d& p) const { return p * scale + min; }
+};
+
+Normalisation normalisationOf(const Cloud& cloud) {
+  Eigen::Vector3d lo = cloud[0].getVector3fMap().cast<double>(), hi = lo;
+  for (const Point& p : cloud) {
+    lo = lo.cwiseMin(p.getVector3fMap().cast<double>());
+    hi = hi.cwiseMax(p.getVector3fMap().cast<double>());
+  }
+  return {lo, std::max((hi - lo).norm(), 1e-9)};
+}
+
+// Grid cells of the normalised coordinates, packed into one key (21 bits an axis).
+using CellKey = std::uint64_t;
+constexpr std::int64_t kCellLimit = (1 << 21) - 2;
+
+Eigen::Array3i cellOf(const Eigen::Vector3d& p, double step) {
+  return (p / step).array().floor().cast<int>();
+}
+CellKey keyOf(const Eigen::Array3i& c) {
+  return (CellKey(c.x() + 1) << 42) | (CellKey(c.y() + 1) << 21) | CellKey(c.z() + 1);
+}
+Eigen::Array3i cellOfKey(CellKey k) {
+  return {int((k >> 42) & 0x1FFFFF) - 1, int((k >> 21) & 0x1FFFFF) - 1, int(k & 0x1FFFFF) - 1};
+}
+
+struct Settings {  // the parameters in normalised units
+  double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
+  std::size_t min_support;
+  int order;
+  double hole_angle_gap;
+  WeightedRansacParams ransac;
+  bool color, normals;
+  Eigen::Vector3d viewpoint;
+};
+
+struct Projection {
+  bool ok = false;
+  Eigen::Vector3d point, normal;
+  double curvature = 0;
+  Eigen::Vector3d rgb = Eigen::Vector3d::Zero();
+};
+
+// The weighted polynomial of heights over the plane, evaluated with its gradient at (u0, v0).
+struct HeightFit {
+  double height = 0, du = 0, dv = 0;
+};
+
+HeightFit fitHeights(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int order, double scale,
+                     double u0, double v0) {
+  const int terms = order == 2 ? 6 : order == 1 ? 3 : 1;
+  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms, terms);
+  Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms);
+  Eigen::VectorXd row(terms);
+  // u and v in units of the neighbourhood size keep the normal equations well conditioned.
+  auto basis = [&](double u, double v) {
+    u /= scale, v /= scale;
+    row[0] = 1;
+    if (terms >= 3) row[1] = u, row[2] = v;
+    if (terms == 6) row[3] = u * u, row[4] = u * v, row[5] = v * v;
+  };
+  for (std::size_t j = 0; j < uvw.size(); ++j) {
+    basis(uvw[j].x(), uvw[j].y());
+    ata.noalias() += w[j] * row * row.transpose();
+    atb.noalias() += w[j] * uvw[j].z() * row;
+  }
+  const Eigen::VectorXd c = ata.ldlt().solve(atb);
+  HeightFit f;
+  if (!c.allFinite()) return f;
+  const double u = u0 / scale, v = v0 / scale;
+  f.height = c[0];
+  if (terms >= 3) f.height += c[1] * u + c[2] * v, f.du = c[1] / scale, f.dv = c[2] / scale;
+  if (terms == 6) {
+    f.height += c[3] * u * u + c[4] * u * v + c[5] * v * v;
+    f.du += (2 * c[3] * u + c[4] * v) / scale;
+    f.dv += (c[4] * u + 2 * c[5] * v) / scale;
+  }
+  return f;
+}
+
+// Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
+class LocalSurface {
+ public:
+  LocalSurface(const Cloud& unit, const KnnIndex& index, const Settings& s) : unit_(unit), index_(index), s_(s) {}
+
+  Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
+    Projection out;
+    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_);
+    if (idx_.size() < 3) return out;
+    offsets_.resize(idx_.size());
+    weights_.resize(idx_.size());
+    // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
+    // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
+    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(sq_.front());
+    for (std::size_t j = 0; j < idx_.size(); ++j) {
+      offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
+      weights_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+    }
+    const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+    if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
+    const Eigen::Vector3d n = plane.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    uvw_.clear();
+    inlier_weights_.clear();
+    Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), input_normal = Eigen::Vector3d::Zero();
+    double weight_sum = 0;
+    for (std::uint32_t j : plane.inliers) {
+      const Eigen::Vector3d d = offsets_[j] - plane.centroid;
+      uvw_.emplace_back(d.dot(e1), d.dot(e2), d.dot(n));
+      inlier_weights_.push_back(weights_[j]);
+      const Point& p = unit_[idx_[j]];
+      rgb += weights_[j] * Eigen::Vector3d(p.r, p.g, p.b);
+      if (s_.normals) input_normal += weights_[j] * p.getNormalVector3fMap().cast<double>();
+      weight_sum += weights_[j];
+    }
+    const double u0 = -plane.centroid.dot(e1), v0 = -plane.centroid.dot(e2);
+    const int order = orderFor(uvw_.size());
+    const HeightFit f = fitHeights(uvw_, inlier_weights_, order, radius, u0, v0);
+    out.point = guess + plane.centroid + u0 * e1 + v0 * e2 + f.height * n;
+    out.normal = (n - f.du * e1 - f.dv * e2).normalized();
+    const Eigen::Vector3d toward = s_.normals && input_normal.norm() > 0 ? input_normal : s_.viewpoint - out.point;
+    if (out.normal.dot(toward) < 0) out.normal = -out.normal;
+    out.curvature = plane.curvature;
+    out.rgb = weight_sum > 0 ? Eigen::Vector3d(rgb / weight_sum) : rgb;
+    // A guess that the surface is far from (an isolated outlier's cell) is not moved onto it but dropped.
+    out.ok = out.point.allFinite() && out.normal.allFinite() && (out.point - guess).norm() <= s_.max_move;
+    return out;
+  }
+
+  // Offsets from a projected point to the input points within `radius` that lie on its tangent
+  // plane (within twice the inlier band), for the hole test: outliers must not "surround" it.
+  const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
+    index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_);
+    offsets_.clear();
+    for (std::uint32_t j : idx_) {
+      const Eigen::Vector3d d = unit_[j].getVector3fMap().cast<double>() - pr.point;
+      if (std::abs(d.dot(pr.normal)) <= 2 * s_.inlier_distance) offsets_.push_back(d);
+    }
+    return offsets_;
+  }
+
+ private:
+  // The configured order, lowered until there are at least two inliers per coefficient.
+  int orderFor(std::size_t inliers) const {
+    int order = s_.order;
+    while (order > 0 && inliers < std::size_t(order == 2 ? 12 : 6)) --order;
+    return order;
+  }
+
+  const Cloud& unit_;
+  const KnnIndex& index_;
+  const Settings& s_;
+  std::vector<std::uint32_t> idx_;
+  std::vector<float> sq_;
+  std::vector<Eigen::Vector3d> offsets_, uvw_;
+  std::vector<double> weights_, inlier_weights_;
+};
+
+// h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
+// sigma estimated robustly (median, scaled median absolute deviation): sparse outliers have huge
+// mean distances and would otherwise inflate h and with it every neighbourhood.
+double weightFactor(const Cloud& unit, const KnnIndex& index, const RmlsParams& p) {
+  std::vector<double> mean(unit.size(), 0.0);
+  forEachNeighbourhood(index, static_cast<std::size_t>(p.weight_neighbours) + 1, 0.0f, p.threads, "RMLS weights",
+                       [&mean](std::size_t i, const std::uint32_t*, const float* sq, std::size_t n) {
+                         double sum = 0;
+                         for (std::size_t j = 0; j < n; ++j) sum += std::sqrt(double(sq[j]));
+                         mean[i] = n > 1 ? sum / double(n - 1) : 0.0;
+                       });
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double mu = median(mean);
+  for (double& m : mean) m = std::abs(m - mu);
+  const double sigma = 1.4826 * median(mean);
+  return std::max(mu + p.weight_stddev_multiplier * sigma, 1e-12);
+}
+
+Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_unit, const CloudData& input) {
+  Settings s;
+  s.step = p.step / norm.scale;
+  s.h = h_unit;
+  s.radius = p.radius > 0 ? p.radius / norm.scale : std::max(3 * s.h, 1.5 * s.step);
+  s.bandwidth = p.bandwidth_in_radii * s.radius;
+  s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
+  s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));
+  s.max_move = p.max_move_steps * s.step;
+  s.inlier_distance = p.inlier_distance > 0 ? p.inlier_distance / norm.scale : 0.5 * s.h;
+  s.order = std::clamp(p.polynomial_order, 0, 2);
+  s.hole_angle_gap = p.hole_angle_gap;
+  s.ransac.inlier_distance = s.inlier_distance;
+  s.ransac.confidence = p.ransac_confidence;
+  s.ransac.max_iterations = p.ransac_max_iterations;
+  s.color = input.fields.color;
+  s.normals = input.fields.normals;
+  s.viewpoint = norm.toUnit(Eigen::Vector3d::Zero());
+  return s;
+}
+
+std::vector<CellKey> occupiedCells(const Cloud& unit, double step) {
+  std::vector<CellKey> keys(unit.size());
+  for (std::size_t i = 0; i < unit.size(); ++i) keys[i] = keyOf(cellOf(unit[i].getVector3fMap().cast<double>(), step));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  return keys;
+}
+
+Eigen::Vector3d cornerOf(CellKey k, double step) { return cellOfKey(k).cast<double>().matrix() * step; }
+
+// An empty cell that hole filling tries, its first guess, and the surface next to it.
+struct Candidate {
+  CellKey cell;
+  Eigen::Vector3d guess;
+  const Projection* parent;
+};
+
+class Resampler {
+ public:
+  Resampler(const Cloud& unit, const KnnIndex& index, const Settings& s, const RmlsParams& p)
+      : unit_(unit), index_(index), s_(s), p_(p) {}
+
+  // Projects the grid guesses of the occupied cells.
+  std::vector<Projection> projectGrid(const std::vector<CellKey>& cells) {
+    std::vector<Projection> out(cells.size());
+    Progress progress("RMLS projection", cells.size());
+    const std::int64_t n = static_cast<std::int64_t>(cells.size());
+#pragma omp parallel num_threads(threadCount(p_.threads))
+    {
+      LocalSurface surface(unit_, index_, s_);
+#pragma omp for schedule(dynamic, 256)
+      for (std::int64_t i = 0; i < n; ++i) {
+        Random random(p_.seed, static_cast<std::uint64_t>(i));
+        out[i] = surface.project(cornerOf(cells[i], s_.step), s_.radius, random);
+        progress.advance();
+      }
+    }
+    return out;
+  }
+
+  // Rounds of hole filling from the occupied cells inwards; returns the accepted projections.
+  std::vector<Projection> fillHoles(const std::vector<CellKey>& occupied, const std::vector<Projection>& grid) {
+    std::unordered_set<CellKey> taken(occupied.begin(), occupied.end());
+    std::vector<std::pair<CellKey, Projection>> frontier;
+    for (std::size_t i = 0; i < occupied.size(); ++i)
+      if (grid[i].ok) frontier.emplace_back(occupied[i], grid[i]);
+    std::vector<Projection> filled;
+    const int rounds = p_.max_hole_steps / 2 + 1;
+    Progress progress("RMLS hole filling", static_cast<std::size_t>(rounds));
+    for (int round = 0; round < rounds && !frontier.empty(); ++round) {
+      const std::vector<Candidate> candidates = candidatesNextTo(frontier, taken);
+      const std::vector<Projection> tried = tryCandidates(candidates, round);
+      frontier.clear();
+      // Each accepted point takes the empty cell it landed in; the first in cell order wins.
+      for (const Projection& pr : tried) {
+        if (!pr.ok) continue;
+        const CellKey landed = keyOf(cellOf(pr.point, s_.step));
+        if (!taken.insert(landed).second) continue;
+        frontier.emplace_back(landed, pr);
+        filled.push_back(pr);
+      }
+      progress.advance();
+    }
+    return filled;
+  }
+
+ private:
+  // The empty cells next to the frontier (26-neighbourhood) that the frontier's local surface
+  // passes through: a cell's centre, moved onto the tangent plane of its frontier neighbour,
+  // must stay in the cell. This cheap test drops the cells above and below the surface before
+  // the full tests. Each comes with that moved centre as its guess; sorted by cell.
+  std::vector<Candidate> candidatesNextTo(const std::vector<std::pair<CellKey, Projection>>& frontier,
+                                          const std::unordered_set<CellKey>& taken) const {
+    std::vector<Candidate> out;
+    for (const auto& [key, surface] : frontier) {
+      const Eigen::Array3i c = cellOfKey(key);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const Eigen::Array3i n = c + Eigen::Array3i(dx, dy, dz);
+            if ((n < 0).any() || (n > kCellLimit).any()) continue;
+            const CellKey nk = keyOf(n);
+            if (taken.count(nk)) continue;
+            const Eigen::Vector3d centre = cornerOf(nk, s_.step) + Eigen::Vector3d::Constant(0.5 * s_.step);
+            const Eigen::Vector3d on_plane = centre - surface.normal * surface.normal.dot(centre - surface.point);
+            if (keyOf(cellOf(on_plane, s_.step)) == nk) out.push_back({nk, on_plane, &surface});
+          }
+    }
+    std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.cell < b.cell; });
+    out.erase(std::unique(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) { return a.cell == b.cell; }), out.end());
+    return out;
+  }
+
+  // A candidate is accepted when input points surround its projection (no angle gap above the
+  // limit): inside a hole, not beyond a border.
+  std::vector<Projection> tryCandidates(const std::vector<Candidate>& candidates, int round) {
+    std::vector<Projection> out(candidates.size());
+    const std::int64_t n = static_cast<std::int64_t>(candidates.size());
+#pragma omp parallel num_threads(threadCount(p_.threads))
+    {
+      LocalSurface surface(unit_, index_, s_);
+#pragma omp for schedule(dynamic, 64)
+      for (std::int64_t i = 0; i < n; ++i) {
+        Random random(p_.seed, (std::uint64_t(round + 1) << 40) + static_cast<std::uint64_t>(i));
+        const Candidate& c = candidates[i];
+        Projection pr = surface.project(c.guess, s_.hole_radius, random);
+        // It must continue its neighbour's surface, and be surrounded by it.
+        pr.ok = pr.ok && std::abs(c.parent->normal.dot(pr.point - c.parent->point)) <= 2 * s_.inlier_distance &&
+                largestAngleGap(pr.normal, surface.offsetsAlong(pr, s_.hole_radius)) <= s_.hole_angle_gap;
+        out[i] = pr;
+      }
+    }
+    return out;
+  }
+
+  const Cloud& unit_;
+  const KnnIndex& index_;
+  const Settings& s_;
+  const RmlsParams& p_;
+};
+
+void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
+  Point p;
+  p.getVector3fMap() = norm.toWorld(pr.point).cast<float>();
+  p.getNormalVector3fMap() = pr.normal.cast<float>();
+  p.curvature = static_cast<float>(pr.curvature);
+  if (color) {
+    p.r = static_cast<std::uint8_t>(std::lround(std::clamp(pr.rgb.x(), 0.0, 255.0)));
+    p.g = static_cast<std::uint8_t>(std::lround(std::clamp(pr.rgb.y(), 0.0, 255.0)));
+    p.b = static_cast<std::uint8_t>(std::lround(std::clamp(pr.rgb.z(), 0.0, 255.0)));
+  }
+  out.file_index.push_back(static_cast<std::uint32_t>(out.cloud.size()));
+  out.cloud.push_back(p);
+}
+
+void checkParams(const RmlsParams& p, double scale) {
+  if (!(p.step > 0)) throw InputError("step", "must be positive");
+  if (p.radius < 0) throw InputError("radius", "must not be negative");
+  if (p.polynomial_order < 0 || p.polynomial_order > 2) throw InputError("order", "must be 0, 1 or 2");
+  if (p.max_hole_steps < 0) throw InputError("max_hole_steps", "must not be negative");
+  if (scale / p.step > double(kCellLimit))
+    throw InputError("step", "too small for the cloud's extent (" + std::to_string(scale) + " m): over 2 million cells an axis");
+}
+
+}  // namespace
+
+RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
+  RmlsResult result;
+  if (input.cloud.empty()) return result;
+  const Normalisation norm = normalisationOf(input.cloud);
+  checkParams(params, norm.scale);
+  Cloud unit = input.cloud;
+  for (Point& p : unit) p.getVector3fMap() = norm.toUnit(p.getVector3fMap().cast<double>()).cast<float>();
+  const KnnIndex index(unit, params.threads);
+  const Settings s = settingsFor(params, norm, weightFactor(unit, index, params), input);
+  result.h = s.h * norm.scale;
+  result.radius = s.radius * norm.scale;
+  result.inlier_distance = s.inlier_distance * norm.scale;
+
+  Resampler resampler(unit, index, s, params);
+  const std::vector<CellKey> cells = occupiedCells(unit, s.step);
+  const std::vector<Projection> grid = resampler.projectGrid(cells);
+  const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
+
+  result.cloud.fields.normals = result.cloud.fields.curvature = true;
+  result.cloud.fields.color = input.fields.color;
+  result.grid_points = grid.size();
+  result.hole_points = holes.size();
+  for (const std::vector<Projection>* set : {&grid, &holes})
+    for (const Projection& pr : *set) {
+      if (pr.ok) appendPoint(pr, norm, input.fields.color, result.cloud);
+      else ++result.dropped;
+    }
+  result.cloud.cloud.width = static_cast<std::uint32_t>(result.cloud.cloud.size());
+  result.cloud.cloud.height = 1;
+  result.cloud.width = result.cloud.cloud.width;
+  result.cloud.height = 1;
+  return result;
+}
+
+}  // namespace kitchenmap

@@ -1,0 +1,60 @@
+#pragma once
+// Robust moving least squares (RMLS, Rusu et al. section III-C): resamples a cloud onto a smooth
+// surface with an even density, fills small holes, and stays robust when up to half of a local
+// neighbourhood is outliers.
+//
+// 1. Coordinates are normalised by the bounding-box diagonal; the Gaussian weight factor is
+//    h = mu + k * sigma of the points' mean distances to their nearest neighbours.
+// 2. Initial guess: the points snapped to the grid of step s (s * floor(p / s)), one per cell.
+//    Hole filling adds guesses in empty cells next to occupied ones that the local surface passes
+//    through and that lie inside the surface: surrounded by input points (small largest angle
+//    gap). Rounds repeat until holes up to `max_hole_steps` across are closed.
+// 3. Every guess gets the input points within `radius` (3 h by default), weighted by
+//    exp(-d^2 / b^2) with b the radius: as wide as PCL's MLS at the same radius, so that
+//    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.
+// 4. Its local reference plane comes from weighted RANSAC; the inliers form the reduced
+//    neighbourhood, whose weighted covariance gives plane and curvature, and whose weighted mean
+//    colour the output colour.
+// 5. A weighted polynomial of the heights over that plane is fitted to the inliers, and the guess
+//    is projected onto it; the normal comes from the polynomial's gradient. Guesses with too
+//    little support, or too far from their surface (isolated outliers), are dropped.
+#include <cstddef>
+#include <cstdint>
+
+#include "core/cloud.h"
+
+namespace kitchenmap {
+
+struct RmlsParams {
+  double step = 0.005;              // metres: output grid step (smaller than the spacing upsamples)
+  double radius = 0.0;              // metres: neighbourhood of a guess; 0: 3 h, at least 1.5 steps
+  int polynomial_order = 2;         // 0 (plane), 1 or 2; lowered where too few inliers
+  bool fill_holes = true;
+  int max_hole_steps = 5;           // widest hole (in steps) that filling is meant to close
+  double hole_angle_gap = 1.5707963;  // radians: a fill candidate must see no larger gap around it
+  int weight_neighbours = 30;       // k of the mean neighbour distances that define h
+  double weight_stddev_multiplier = 1.0;  // k in h = mu + k * sigma
+  double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
+  double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
+  int min_support = 8;              // fewer plane inliers than this: the guess is dropped
+  double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
+  double ransac_confidence = 0.99;
+  int ransac_max_iterations = 100;
+  unsigned seed = 1;
+  int threads = 0;                  // 0: all hardware threads
+};
+
+struct RmlsResult {
+  CloudData cloud;            // xyz, normals, curvature, and colour when the input has it
+  std::size_t grid_points = 0;   // initial guesses from occupied cells
+  std::size_t hole_points = 0;   // guesses added by hole filling
+  std::size_t dropped = 0;       // guesses without a usable neighbourhood
+  double h = 0;                  // metres
+  double radius = 0;             // metres, as used
+  double inlier_distance = 0;    // metres, as used
+};
+
+// InputError when step or radius is not positive or the grid would be too fine for the extent.
+RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params);
+
+}  // namespace kitchenmap

@@ -1,0 +1,139 @@
+// RMLS on surfaces of known geometry: error bounds, outlier robustness, hole filling,
+// determinism.
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "resampling/rmls.h"
+#include "simulation/surfaces.h"
+
+namespace kitchenmap {
+namespace {
+
+CloudData asCloudData(const Cloud& c) {
+  CloudData d;
+  d.cloud = c;
+  d.width = static_cast<std::uint32_t>(c.size());
+  d.height = 1;
+  for (std::size_t i = 0; i < c.size(); ++i) d.file_index.push_back(static_cast<std::uint32_t>(i));
+  return d;
+}
+
+struct Case {
+  const char* name;
+  double noise, sparse, clustered;
+  double max_rms;  // metres
+  double max_p95;  // metres
+};
+
+class RmlsOnAPlane : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RmlsOnAPlane, StaysOnTheSurfaceAndCoversIt) {
+  const Case c = GetParam();
+  const auto plane = makePlanePatch(0.15);
+  SurfaceSampling s;
+  s.noise_stddev = c.noise;
+  s.sparse_outliers = c.sparse;
+  s.clustered_outliers = c.clustered;
+  const SampledSurface input = sampleSurface(*plane, s);
+  RmlsParams p;
+  p.step = 0.005;
+  p.threads = 2;
+  const RmlsResult r = resampleRmls(asCloudData(input.cloud), p);
+  const SurfaceError e = measureAgainst(*plane, r.cloud.cloud, referencePoints(*plane, 0.003, 2), 2 * p.step);
+  EXPECT_LT(e.rms, c.max_rms) << c.name;
+  EXPECT_LT(e.p95, c.max_p95) << c.name;
+  EXPECT_GT(e.coverage, 0.97) << c.name;
+  // The input itself is much worse: resampling really removed the noise.
+  const SurfaceError before = measureAgainst(*plane, input.cloud, {}, 0);
+  EXPECT_LT(e.rms, 0.5 * before.rms) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Noise, RmlsOnAPlane,
+                         ::testing::Values(Case{"clean_2mm", 0.002, 0, 0, 0.0006, 0.0012},
+                                           // A few isolated outlier groups survive: the RMS is theirs, the p95 the surface's.
+                                           Case{"sparse10", 0.001, 0.10, 0, 0.003, 0.0006},
+                                           Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0018}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
+  const auto sphere = makeSphere(0.08);
+  SurfaceSampling s;
+  s.noise_stddev = 0.0005;
+  s.holes = 4;
+  s.hole_diameter = 0.025;  // five steps of 5 mm
+  const SampledSurface input = sampleSurface(*sphere, s);
+  RmlsParams p;
+  p.step = 0.005;
+  // Reference points inside the holes, and coverage there within one step.
+  std::vector<Eigen::Vector3d> in_holes;
+  for (const Eigen::Vector3d& r : referencePoints(*sphere, 0.002, 3))
+    for (const Eigen::Vector3d& c : input.hole_centres)
+      if ((r - c).norm() < s.hole_diameter / 2) in_holes.push_back(r);
+  ASSERT_GT(in_holes.size(), 100u);
+  RmlsParams no_filling = p;
+  no_filling.fill_holes = false;
+  const RmlsResult without = resampleRmls(asCloudData(input.cloud), no_filling);
+  const RmlsResult with = resampleRmls(asCloudData(input.cloud), p);
+  const SurfaceError e_without = measureAgainst(*sphere, without.cloud.cloud, in_holes, p.step);
+  const SurfaceError e_with = measureAgainst(*sphere, with.cloud.cloud, in_holes, p.step);
+  EXPECT_GT(with.hole_points, 0u);
+  EXPECT_LT(e_without.coverage, 0.75);
+  EXPECT_GT(e_with.coverage, 0.95);
+  EXPECT_LT(e_with.rms, 0.001);
+  // Every added point lies on the sphere: nothing was grown off the surface.
+  for (std::size_t i = with.grid_points - with.dropped; i < with.cloud.size(); ++i)
+    EXPECT_LT(sphere->distance(with.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003);
+}
+
+TEST(Rmls, DoesNotGrowPastTheRimOfAPatch) {
+  const auto plane = makePlanePatch(0.1);
+  SurfaceSampling s;
+  s.noise_stddev = 0.0005;
+  const SampledSurface input = sampleSurface(*plane, s);
+  RmlsParams p;
+  p.step = 0.005;
+  const RmlsResult r = resampleRmls(asCloudData(input.cloud), p);
+  for (const Point& q : r.cloud.cloud) {
+    EXPECT_LT(std::abs(q.x), 0.05 + 0.006);
+    EXPECT_LT(std::abs(q.y), 0.05 + 0.006);
+  }
+}
+
+TEST(Rmls, IsDeterministicForASeedWhateverTheThreads) {
+  const auto cylinder = makeCylinder(0.04, 0.1);
+  SurfaceSampling s;
+  s.clustered_outliers = 0.3;
+  const SampledSurface input = sampleSurface(*cylinder, s);
+  RmlsParams p;
+  p.threads = 1;
+  const RmlsResult a = resampleRmls(asCloudData(input.cloud), p);
+  p.threads = 2;
+  const RmlsResult b = resampleRmls(asCloudData(input.cloud), p);
+  ASSERT_EQ(a.cloud.size(), b.cloud.size());
+  for (std::size_t i = 0; i < a.cloud.size(); ++i) ASSERT_EQ(a.cloud.cloud[i].getVector3fMap(), b.cloud.cloud[i].getVector3fMap());
+}
+
+TEST(Rmls, NormalsFollowTheSurface) {
+  const auto sphere = makeSphere(0.08);
+  const SampledSurface input = sampleSurface(*sphere, SurfaceSampling{});
+  const RmlsResult r = resampleRmls(asCloudData(input.cloud), RmlsParams{});
+  double sum = 0;
+  for (const Point& q : r.cloud.cloud) {
+    const double cosine = std::abs(q.getNormalVector3fMap().dot(q.getVector3fMap().normalized()));
+    EXPECT_GT(cosine, 0.95);  // within 18 degrees everywhere (1 mm noise on 2 mm spacing)
+    sum += cosine;
+  }
+  EXPECT_GT(sum / double(r.cloud.size()), 0.998);  // within about 3.6 degrees on average
+}
+
+TEST(Rmls, RejectsBadParameters) {
+  const SampledSurface input = sampleSurface(*makePlanePatch(0.05), SurfaceSampling{});
+  RmlsParams p;
+  p.step = 0;
+  EXPECT_THROW(resampleRmls(asCloudData(input.cloud), p), InputError);
+  p.step = 1e-9;
+  EXPECT_THROW(resampleRmls(asCloudData(input.cloud), p), InputError);
+}
+
+}  // namespace
+}  // namespace kitchenmap
