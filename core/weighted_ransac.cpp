@@ -63,6 +63,16 @@ bool refineByPca(const Eigen::Vector3d* points, const double* weights, WeightedP
   return true;
 }
 
+// The band that `band_sigmas` robust standard deviations of the current inliers' distances span.
+double adaptedBand(const Eigen::Vector3d* points, const WeightedPlaneFit& fit, const WeightedRansacParams& p) {
+  std::vector<double> d;
+  for (std::uint32_t i : fit.inliers) d.push_back(std::abs(fit.normal.dot(points[i] - fit.centroid)));
+  if (d.empty()) return fit.band;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double sigma = 1.4826 * d[d.size() / 2];
+  return std::clamp(p.band_sigmas * sigma, p.band_min * p.inlier_distance, p.band_max * p.inlier_distance);
+}
+
 }  // namespace
 
 WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,
@@ -99,7 +109,14 @@ WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const dou
   if (best_score < 0) return fit;
   collectInliers(points, weights, n, best_normal, best_offset, t, fit);
   if (!refineByPca(points, weights, fit)) return fit;
-  collectInliers(points, weights, n, fit.normal, -fit.normal.dot(fit.centroid), t, fit);
+  fit.band = t;
+  const int rounds = params.band_sigmas > 0 ? params.band_rounds : 0;
+  for (int round = 0; round < rounds; ++round) {
+    fit.band = adaptedBand(points, fit, params);
+    collectInliers(points, weights, n, fit.normal, -fit.normal.dot(fit.centroid), fit.band, fit);
+    if (!refineByPca(points, weights, fit)) return fit;
+  }
+  collectInliers(points, weights, n, fit.normal, -fit.normal.dot(fit.centroid), fit.band, fit);
   fit.ok = refineByPca(points, weights, fit);
   return fit;
 }

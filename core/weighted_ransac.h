@@ -20,6 +20,13 @@ struct WeightedRansacParams {
   double confidence = 0.99;       // wanted probability of drawing one all-inlier sample
   int min_iterations = 10;
   int max_iterations = 200;
+  // > 0: after the search, the inlier band adapts to the noise, `band_sigmas` times the robust
+  // spread (1.4826 x median absolute distance) of the inliers, within [band_min, band_max]
+  // times inlier_distance, re-estimated `band_rounds` times.
+  double band_sigmas = 0.0;
+  double band_min = 0.5;
+  double band_max = 2.0;
+  int band_rounds = 3;
 };
 
 struct WeightedPlaneFit {
@@ -28,6 +35,7 @@ struct WeightedPlaneFit {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // weighted centroid of the inliers
   double curvature = 0;                   // lambda_min / sum of the inliers' weighted covariance
   std::vector<std::uint32_t> inliers;     // positions in the input arrays
+  double band = 0;                        // the inlier band used at the end
   double inlier_weight_share = 0;         // inlier weight / total weight
   int iterations = 0;
 };

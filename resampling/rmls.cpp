@@ -50,6 +50,7 @@ Eigen::Array3i cellOfKey(CellKey k) {
 struct Settings {  // the parameters in normalised units
   double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
   std::size_t min_support;
+  int robust_iterations;
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
@@ -69,37 +70,74 @@ struct HeightFit {
   double height = 0, du = 0, dv = 0;
 };
 
-HeightFit fitHeights(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int order, double scale,
-                     double u0, double v0) {
-  const int terms = order == 2 ? 6 : order == 1 ? 3 : 1;
-  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms, terms);
-  Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms);
-  Eigen::VectorXd row(terms);
+// Weighted least squares of w over the polynomial basis of (u, v), made robust by iteratively
+// reweighting with Tukey's biweight on the residuals (scale from their median absolute
+// deviation): points of an outlier cluster that lie within the plane's inlier band still lose
+// their pull, while noise on the surface keeps nearly full weight.
+class HeightPolynomial {
+ public:
+  HeightPolynomial(int order, double scale) : terms_(order == 2 ? 6 : order == 1 ? 3 : 1), scale_(scale) {}
+
+  HeightFit fit(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int robust_iterations, double u0,
+                double v0) {
+    robust_.assign(w.begin(), w.end());
+    Eigen::VectorXd c = solve(uvw, robust_);
+    for (int it = 0; it < robust_iterations && c.allFinite(); ++it) {
+      residuals_.resize(uvw.size());
+      for (std::size_t j = 0; j < uvw.size(); ++j) residuals_[j] = std::abs(uvw[j].z() - evaluate(c, uvw[j].x(), uvw[j].y()).height);
+      std::vector<double> sorted = residuals_;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const double sigma = 1.4826 * sorted[sorted.size() / 2];
+      if (!(sigma > 0)) break;
+      const double cutoff = 4.685 * sigma;
+      for (std::size_t j = 0; j < uvw.size(); ++j) {
+        const double x = residuals_[j] / cutoff;
+        robust_[j] = x < 1 ? w[j] * (1 - x * x) * (1 - x * x) : 0.0;
+      }
+      c = solve(uvw, robust_);
+    }
+    return c.allFinite() ? evaluate(c, u0, v0) : HeightFit{};
+  }
+
+ private:
   // u and v in units of the neighbourhood size keep the normal equations well conditioned.
-  auto basis = [&](double u, double v) {
-    u /= scale, v /= scale;
-    row[0] = 1;
-    if (terms >= 3) row[1] = u, row[2] = v;
-    if (terms == 6) row[3] = u * u, row[4] = u * v, row[5] = v * v;
-  };
-  for (std::size_t j = 0; j < uvw.size(); ++j) {
-    basis(uvw[j].x(), uvw[j].y());
-    ata.noalias() += w[j] * row * row.transpose();
-    atb.noalias() += w[j] * uvw[j].z() * row;
+  void basis(double u, double v) {
+    u /= scale_, v /= scale_;
+    row_.resize(terms_);
+    row_[0] = 1;
+    if (terms_ >= 3) row_[1] = u, row_[2] = v;
+    if (terms_ == 6) row_[3] = u * u, row_[4] = u * v, row_[5] = v * v;
   }
-  const Eigen::VectorXd c = ata.ldlt().solve(atb);
-  HeightFit f;
-  if (!c.allFinite()) return f;
-  const double u = u0 / scale, v = v0 / scale;
-  f.height = c[0];
-  if (terms >= 3) f.height += c[1] * u + c[2] * v, f.du = c[1] / scale, f.dv = c[2] / scale;
-  if (terms == 6) {
-    f.height += c[3] * u * u + c[4] * u * v + c[5] * v * v;
-    f.du += (2 * c[3] * u + c[4] * v) / scale;
-    f.dv += (c[4] * u + 2 * c[5] * v) / scale;
+
+  Eigen::VectorXd solve(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w) {
+    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms_, terms_);
+    Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms_);
+    for (std::size_t j = 0; j < uvw.size(); ++j) {
+      basis(uvw[j].x(), uvw[j].y());
+      ata.noalias() += w[j] * row_ * row_.transpose();
+      atb.noalias() += w[j] * uvw[j].z() * row_;
+    }
+    return ata.ldlt().solve(atb);
   }
-  return f;
-}
+
+  HeightFit evaluate(const Eigen::VectorXd& c, double u0, double v0) const {
+    const double u = u0 / scale_, v = v0 / scale_;
+    HeightFit f;
+    f.height = c[0];
+    if (terms_ >= 3) f.height += c[1] * u + c[2] * v, f.du = c[1] / scale_, f.dv = c[2] / scale_;
+    if (terms_ == 6) {
+      f.height += c[3] * u * u + c[4] * u * v + c[5] * v * v;
+      f.du += (2 * c[3] * u + c[4] * v) / scale_;
+      f.dv += (c[4] * u + 2 * c[5] * v) / scale_;
+    }
+    return f;
+  }
+
+  int terms_;
+  double scale_;
+  Eigen::VectorXd row_;
+  std::vector<double> robust_, residuals_;
+};
 
 // Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
 class LocalSurface {
@@ -137,7 +175,7 @@ class LocalSurface {
     }
     const double u0 = -plane.centroid.dot(e1), v0 = -plane.centroid.dot(e2);
     const int order = orderFor(uvw_.size());
-    const HeightFit f = fitHeights(uvw_, inlier_weights_, order, radius, u0, v0);
+    const HeightFit f = HeightPolynomial(order, radius).fit(uvw_, inlier_weights_, s_.robust_iterations, u0, v0);
     out.point = guess + plane.centroid + u0 * e1 + v0 * e2 + f.height * n;
     out.normal = (n - f.du * e1 - f.dv * e2).normalized();
     const Eigen::Vector3d toward = s_.normals && input_normal.norm() > 0 ? input_normal : s_.viewpoint - out.point;
@@ -207,6 +245,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.bandwidth = p.bandwidth_in_radii * s.radius;
   s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
   s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));
+  s.robust_iterations = std::max(0, p.robust_iterations);
   s.max_move = p.max_move_steps * s.step;
   s.inlier_distance = p.inlier_distance > 0 ? p.inlier_distance / norm.scale : 0.5 * s.h;
   s.order = std::clamp(p.polynomial_order, 0, 2);
@@ -214,6 +253,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.ransac.inlier_distance = s.inlier_distance;
   s.ransac.confidence = p.ransac_confidence;
   s.ransac.max_iterations = p.ransac_max_iterations;
+  s.ransac.band_sigmas = p.band_sigmas;
   s.color = input.fields.color;
   s.normals = input.fields.normals;
   s.viewpoint = norm.toUnit(Eigen::Vector3d::Zero());
@@ -340,6 +380,7 @@ class Resampler {
   const Settings& s_;
   const RmlsParams& p_;
 };
+
 
 void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
   Point p;

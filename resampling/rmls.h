@@ -37,6 +37,8 @@ struct RmlsParams {
   double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
+  double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed)
+  int robust_iterations = 2;        // Tukey reweightings of the polynomial fit (0: plain weighted LSQ)
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;
   int ransac_max_iterations = 100;

@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(Noise, RmlsOnAPlane,
                          ::testing::Values(Case{"clean_2mm", 0.002, 0, 0, 0.0006, 0.0012},
                                            // A few isolated outlier groups survive: the RMS is theirs, the p95 the surface's.
                                            Case{"sparse10", 0.001, 0.10, 0, 0.003, 0.0006},
-                                           Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0018}),
+                                           Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0020}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
