@@ -142,7 +142,8 @@ class HeightPolynomial {
 // Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
 class LocalSurface {
  public:
-  LocalSurface(const Cloud& unit, const KnnIndex& index, const Settings& s) : unit_(unit), index_(index), s_(s) {}
+  LocalSurface(const Cloud& unit, const KnnIndex& index, const std::vector<float>& density_weight, const Settings& s)
+      : unit_(unit), index_(index), density_weight_(density_weight), s_(s) {}
 
   Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
     Projection out;
@@ -155,7 +156,7 @@ class LocalSurface {
     const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(sq_.front());
     for (std::size_t j = 0; j < idx_.size(); ++j) {
       offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
-      weights_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+      weights_[j] = density_weight_[idx_[j]] * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
     }
     const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
@@ -209,6 +210,7 @@ class LocalSurface {
 
   const Cloud& unit_;
   const KnnIndex& index_;
+  const std::vector<float>& density_weight_;
   const Settings& s_;
   std::vector<std::uint32_t> idx_;
   std::vector<float> sq_;
@@ -279,8 +281,9 @@ struct Candidate {
 
 class Resampler {
  public:
-  Resampler(const Cloud& unit, const KnnIndex& index, const Settings& s, const RmlsParams& p)
-      : unit_(unit), index_(index), s_(s), p_(p) {}
+  Resampler(const Cloud& unit, const KnnIndex& index, const std::vector<float>& density_weight, const Settings& s,
+            const RmlsParams& p)
+      : unit_(unit), index_(index), density_weight_(density_weight), s_(s), p_(p) {}
 
   // Projects the grid guesses of the occupied cells.
   std::vector<Projection> projectGrid(const std::vector<CellKey>& cells) {
@@ -289,7 +292,7 @@ class Resampler {
     const std::int64_t n = static_cast<std::int64_t>(cells.size());
 #pragma omp parallel num_threads(threadCount(p_.threads))
     {
-      LocalSurface surface(unit_, index_, s_);
+      LocalSurface surface(unit_, index_, density_weight_, s_);
 #pragma omp for schedule(dynamic, 256)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, static_cast<std::uint64_t>(i));
@@ -360,7 +363,7 @@ class Resampler {
     const std::int64_t n = static_cast<std::int64_t>(candidates.size());
 #pragma omp parallel num_threads(threadCount(p_.threads))
     {
-      LocalSurface surface(unit_, index_, s_);
+      LocalSurface surface(unit_, index_, density_weight_, s_);
 #pragma omp for schedule(dynamic, 64)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, (std::uint64_t(round + 1) << 40) + static_cast<std::uint64_t>(i));
@@ -377,9 +380,25 @@ class Resampler {
 
   const Cloud& unit_;
   const KnnIndex& index_;
+  const std::vector<float>& density_weight_;
   const Settings& s_;
   const RmlsParams& p_;
 };
+
+// min(1, typical / own) of every point's count of neighbours within `radius`, the typical count
+// being the median: points in clumps denser than the cloud usually is (small outlier clusters,
+// overlapping scans) weigh as the same area of surface would; all others keep weight 1.
+std::vector<float> densityWeights(const KnnIndex& index, double radius, int threads) {
+  std::vector<float> count(index.size(), 1.0f);
+  if (!(radius > 0)) return count;
+  forEachNeighbourhood(index, 0, static_cast<float>(radius), threads, "RMLS density",
+                       [&count](std::size_t i, const std::uint32_t*, const float*, std::size_t n) { count[i] = float(std::max<std::size_t>(1, n)); });
+  std::vector<float> sorted = count;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const float typical = sorted[sorted.size() / 2];
+  for (float& c : count) c = std::min(1.0f, typical / c);
+  return count;
+}
 
 
 void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
@@ -420,7 +439,8 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   result.radius = s.radius * norm.scale;
   result.inlier_distance = s.inlier_distance * norm.scale;
 
-  Resampler resampler(unit, index, s, params);
+  const std::vector<float> density_weight = densityWeights(index, params.density_radius_in_h * s.h, params.threads);
+  Resampler resampler(unit, index, density_weight, s, params);
   const std::vector<CellKey> cells = occupiedCells(unit, s.step);
   const std::vector<Projection> grid = resampler.projectGrid(cells);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};

@@ -34,6 +34,7 @@ struct RmlsParams {
   double hole_angle_gap = 1.5707963;  // radians: a fill candidate must see no larger gap around it
   int weight_neighbours = 30;       // k of the mean neighbour distances that define h
   double weight_stddev_multiplier = 1.0;  // k in h = mu + k * sigma
+  double density_radius_in_h = 0.5;  // over-dense points weigh typical / own neighbour count within this many h (0: off)
   double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
