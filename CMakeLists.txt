@@ -20,7 +20,7 @@ option(KITCHENMAP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KITCHENMAP_BUILD_BENCH "Build the side-by-side benchmark programs" ON)
 
 find_package(MPI COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features filters surface)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features filters surface segmentation sample_consensus)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -4,4 +4,5 @@ target_compile_definitions(bench_acquisition PRIVATE KITCHENMAP_SHARED_DATA="${K
 target_link_libraries(bench_acquisition PRIVATE kitchenmap_core pcl_filters pcl_features pcl_kdtree pcl_search OpenMP::OpenMP_CXX)
 
 add_executable(bench_rmls bench_rmls.cpp)
-target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simulation pcl_surface pcl_search pcl_kdtree)
+target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simulation pcl_surface pcl_search pcl_kdtree
+  pcl_segmentation pcl_sample_consensus pcl_filters)

@@ -2,6 +2,7 @@
 // error to the true surface (RMS, 95th percentile), coverage within 2 steps, and time.
 //
 //   build/bench/bench_rmls [--step S] [--repeats N]
+//   build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,8 +11,18 @@
 #include <memory>
 #include <vector>
 
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/extract_indices.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/mls.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/cloud_io.h"
 
 #include "resampling/rmls.h"
 #include "simulation/surfaces.h"
@@ -102,14 +113,86 @@ void runCase(const AnalyticSurface& surface, const char* name, const SurfaceSamp
               t_ours / t_pcl);
 }
 
+// The second largest plane of a scene (the first is the floor in a table scan), by PCL's RANSAC
+// on a 1 cm voxel copy: (a, b, c, d).
+Eigen::Vector4f secondPlane(const Cloud& scene) {
+  pcl::VoxelGrid<Point> grid;
+  grid.setInputCloud(scene.makeShared());
+  grid.setLeafSize(0.01f, 0.01f, 0.01f);
+  Cloud::Ptr rest(new Cloud);
+  grid.filter(*rest);
+  Eigen::Vector4f plane = Eigen::Vector4f::Zero();
+  for (int k = 0; k < 2; ++k) {
+    pcl::SACSegmentation<Point> seg;
+    seg.setModelType(pcl::SACMODEL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(0.01);
+    seg.setInputCloud(rest);
+    pcl::PointIndices::Ptr inliers(new pcl::PointIndices);
+    pcl::ModelCoefficients coefficients;
+    seg.segment(*inliers, coefficients);
+    plane = Eigen::Vector4f(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
+    pcl::ExtractIndices<Point> extract;
+    extract.setInputCloud(rest);
+    extract.setIndices(inliers);
+    extract.setNegative(true);
+    Cloud::Ptr next(new Cloud);
+    extract.filter(*next);
+    rest = next;
+  }
+  return plane;
+}
+
+// RMS distance to their own least-squares plane of the points within 1 cm of `plane`.
+double planarity(const Cloud& cloud, const Eigen::Vector4f& plane, std::size_t& count) {
+  std::vector<Eigen::Vector3d> near;
+  for (const Point& p : cloud)
+    if (std::abs(plane.head<3>().dot(p.getVector3fMap()) + plane[3]) < 0.01f) near.push_back(p.getVector3fMap().cast<double>());
+  count = near.size();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : near) mean += p;
+  mean /= double(near.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : near) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(cov / double(near.size()));
+  return std::sqrt(std::max(0.0, solver.eigenvalues()[0]));
+}
+
+// The real-data figure: the whole table scan resampled at `step`, and its table top's planarity.
+void runTableScene(const std::string& path, double step) {
+  const CloudData input = readCloud(path);
+  RmlsParams params;
+  params.step = step;
+  params.threads = 2;
+  RmlsResult ours;
+  const double t_ours = secondsOf([&] { ours = resampleRmls(input, params); });
+  Cloud theirs;
+  const double t_pcl = secondsOf([&] { theirs = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::NONE, step); });
+  const Eigen::Vector4f table = secondPlane(input.cloud);
+  std::size_t n_in = 0, n_ours = 0, n_pcl = 0;
+  const double before = planarity(input.cloud, table, n_in), after = planarity(ours.cloud.cloud, table, n_ours),
+               pcl_after = planarity(theirs, table, n_pcl);
+  std::printf("  %s (%zu points), step %.1f mm, radius %.1f mm\n", path.c_str(), input.size(), step * 1e3, ours.radius * 1e3);
+  std::printf("    RMLS %7.3f s (%zu points, %zu from hole filling)  PCL MLS (no upsampling) %7.3f s  ratio %.3f\n", t_ours,
+              ours.cloud.size(), ours.hole_points, t_pcl, t_ours / t_pcl);
+  std::printf("    table top (%.3f %.3f %.3f %.3f) planarity: input %.3f mm (%zu points), RMLS %.3f mm (%zu), PCL MLS %.3f mm (%zu)\n",
+              table[0], table[1], table[2], table[3], before * 1e3, n_in, after * 1e3, n_ours, pcl_after * 1e3, n_pcl);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   double step = 0.005;
   int repeats = 3;
+  std::string real;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--step") && i + 1 < argc) step = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--real") && i + 1 < argc) real = argv[++i];
+  }
+  if (!real.empty()) {
+    runTableScene(real, step);
+    return 0;
   }
   const std::unique_ptr<AnalyticSurface> surfaces[] = {makePlanePatch(0.3), makeSphere(0.1), makeCylinder(0.05, 0.2)};
   struct Noise {
