@@ -16,6 +16,7 @@
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 
+#include "bench/timing.h"
 #include "core/cloud_io.h"
 #include "core/features.h"
 #include "core/normals.h"
@@ -23,12 +24,7 @@
 
 namespace {
 using namespace kitchenmap;
-
-double secondsOf(const std::function<void()>& work) {
-  const auto start = std::chrono::steady_clock::now();
-  work();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using bench::secondsOf;
 
 // Runs ours and theirs alternately `repeats` times and keeps each one's fastest run: on a shared
 // machine, the minimum is the time least disturbed by other work, and alternating exposes both

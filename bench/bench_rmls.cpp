@@ -22,6 +22,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "bench/timing.h"
 #include "core/cloud_io.h"
 
 #include "resampling/rmls.h"
@@ -29,21 +30,7 @@
 
 namespace {
 using namespace kitchenmap;
-
-double secondsOf(const std::function<void()>& work) {
-  const auto start = std::chrono::steady_clock::now();
-  work();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-CloudData asCloudData(const Cloud& c) {
-  CloudData d;
-  d.cloud = c;
-  d.width = static_cast<std::uint32_t>(c.size());
-  d.height = 1;
-  d.file_index.resize(c.size());
-  return d;
-}
+using bench::secondsOf;
 
 Cloud pclMls(const Cloud& input, double radius, pcl::MovingLeastSquares<Point, Point>::UpsamplingMethod method, double step) {
   pcl::MovingLeastSquares<Point, Point> mls;
@@ -90,12 +77,12 @@ void runCase(const AnalyticSurface& surface, const char* name, const SurfaceSamp
   double t_ours = 1e300, t_pcl = 1e300, t_holes = 1e300;
   Cloud theirs;
   for (int i = 0; i < repeats; ++i) {
-    t_ours = std::min(t_ours, secondsOf([&] { ours = resampleRmls(asCloudData(input.cloud), params); }));
+    t_ours = std::min(t_ours, secondsOf([&] { ours = resampleRmls(fromCloud(input.cloud), params); }));
     t_pcl = std::min(t_pcl, secondsOf([&] { theirs = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::NONE, step); }));
   }
   params.fill_holes = true;
   RmlsResult filled;
-  for (int i = 0; i < repeats; ++i) t_holes = std::min(t_holes, secondsOf([&] { filled = resampleRmls(asCloudData(input.cloud), params); }));
+  for (int i = 0; i < repeats; ++i) t_holes = std::min(t_holes, secondsOf([&] { filled = resampleRmls(fromCloud(input.cloud), params); }));
   Cloud local_plane, dilation;
   const double t_local = secondsOf([&] { local_plane = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::SAMPLE_LOCAL_PLANE, step); });
   const double t_dilation = secondsOf([&] { dilation = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::VOXEL_GRID_DILATION, step); });

@@ -2,6 +2,18 @@
 
 namespace kitchenmap {
 
+CloudData fromCloud(const Cloud& cloud) {
+  CloudData d;
+  d.cloud = cloud;
+  d.cloud.width = static_cast<std::uint32_t>(cloud.size());
+  d.cloud.height = 1;
+  d.width = d.cloud.width;
+  d.height = 1;
+  d.file_index.resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) d.file_index[i] = static_cast<std::uint32_t>(i);
+  return d;
+}
+
 CloudData emptyLike(const CloudData& data) {
   CloudData out;
   out.fields = data.fields;

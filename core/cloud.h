@@ -40,6 +40,10 @@ struct CloudData {
   std::size_t filePointCount() const { return std::size_t(width) * height; }
 };
 
+// A cloud that came from no file (generated, or computed), xyz only meaningful, each point its
+// own position.
+CloudData fromCloud(const Cloud& cloud);
+
 // No points, but the same fields and file provenance as `data`.
 CloudData emptyLike(const CloudData& data);
 

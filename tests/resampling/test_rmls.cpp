@@ -9,15 +9,6 @@
 namespace kitchenmap {
 namespace {
 
-CloudData asCloudData(const Cloud& c) {
-  CloudData d;
-  d.cloud = c;
-  d.width = static_cast<std::uint32_t>(c.size());
-  d.height = 1;
-  for (std::size_t i = 0; i < c.size(); ++i) d.file_index.push_back(static_cast<std::uint32_t>(i));
-  return d;
-}
-
 struct Case {
   const char* name;
   double noise, sparse, clustered;
@@ -38,7 +29,7 @@ TEST_P(RmlsOnAPlane, StaysOnTheSurfaceAndCoversIt) {
   RmlsParams p;
   p.step = 0.005;
   p.threads = 2;
-  const RmlsResult r = resampleRmls(asCloudData(input.cloud), p);
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
   const SurfaceError e = measureAgainst(*plane, r.cloud.cloud, referencePoints(*plane, 0.003, 2), 2 * p.step);
   EXPECT_LT(e.rms, c.max_rms) << c.name;
   EXPECT_LT(e.p95, c.max_p95) << c.name;
@@ -72,8 +63,8 @@ TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
   ASSERT_GT(in_holes.size(), 100u);
   RmlsParams no_filling = p;
   no_filling.fill_holes = false;
-  const RmlsResult without = resampleRmls(asCloudData(input.cloud), no_filling);
-  const RmlsResult with = resampleRmls(asCloudData(input.cloud), p);
+  const RmlsResult without = resampleRmls(fromCloud(input.cloud), no_filling);
+  const RmlsResult with = resampleRmls(fromCloud(input.cloud), p);
   const SurfaceError e_without = measureAgainst(*sphere, without.cloud.cloud, in_holes, p.step);
   const SurfaceError e_with = measureAgainst(*sphere, with.cloud.cloud, in_holes, p.step);
   EXPECT_GT(with.hole_points, 0u);
@@ -92,7 +83,7 @@ TEST(Rmls, DoesNotGrowPastTheRimOfAPatch) {
   const SampledSurface input = sampleSurface(*plane, s);
   RmlsParams p;
   p.step = 0.005;
-  const RmlsResult r = resampleRmls(asCloudData(input.cloud), p);
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
   for (const Point& q : r.cloud.cloud) {
     EXPECT_LT(std::abs(q.x), 0.05 + 0.006);
     EXPECT_LT(std::abs(q.y), 0.05 + 0.006);
@@ -106,9 +97,9 @@ TEST(Rmls, IsDeterministicForASeedWhateverTheThreads) {
   const SampledSurface input = sampleSurface(*cylinder, s);
   RmlsParams p;
   p.threads = 1;
-  const RmlsResult a = resampleRmls(asCloudData(input.cloud), p);
+  const RmlsResult a = resampleRmls(fromCloud(input.cloud), p);
   p.threads = 2;
-  const RmlsResult b = resampleRmls(asCloudData(input.cloud), p);
+  const RmlsResult b = resampleRmls(fromCloud(input.cloud), p);
   ASSERT_EQ(a.cloud.size(), b.cloud.size());
   for (std::size_t i = 0; i < a.cloud.size(); ++i) ASSERT_EQ(a.cloud.cloud[i].getVector3fMap(), b.cloud.cloud[i].getVector3fMap());
 }
@@ -116,7 +107,7 @@ TEST(Rmls, IsDeterministicForASeedWhateverTheThreads) {
 TEST(Rmls, NormalsFollowTheSurface) {
   const auto sphere = makeSphere(0.08);
   const SampledSurface input = sampleSurface(*sphere, SurfaceSampling{});
-  const RmlsResult r = resampleRmls(asCloudData(input.cloud), RmlsParams{});
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), RmlsParams{});
   double sum = 0;
   for (const Point& q : r.cloud.cloud) {
     const double cosine = std::abs(q.getNormalVector3fMap().dot(q.getVector3fMap().normalized()));
@@ -130,9 +121,9 @@ TEST(Rmls, RejectsBadParameters) {
   const SampledSurface input = sampleSurface(*makePlanePatch(0.05), SurfaceSampling{});
   RmlsParams p;
   p.step = 0;
-  EXPECT_THROW(resampleRmls(asCloudData(input.cloud), p), InputError);
+  EXPECT_THROW(resampleRmls(fromCloud(input.cloud), p), InputError);
   p.step = 1e-9;
-  EXPECT_THROW(resampleRmls(asCloudData(input.cloud), p), InputError);
+  EXPECT_THROW(resampleRmls(fromCloud(input.cloud), p), InputError);
 }
 
 }  // namespace
