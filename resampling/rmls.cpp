@@ -262,11 +262,22 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   return s;
 }
 
-std::vector<CellKey> occupiedCells(const Cloud& unit, double step) {
-  std::vector<CellKey> keys(unit.size());
-  for (std::size_t i = 0; i < unit.size(); ++i) keys[i] = keyOf(cellOf(unit[i].getVector3fMap().cast<double>(), step));
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+// The occupied cells, sorted, and the centroid of each one's points.
+std::vector<CellKey> occupiedCells(const Cloud& unit, double step, std::vector<Eigen::Vector3d>& centroids) {
+  std::vector<std::pair<CellKey, std::uint32_t>> keyed(unit.size());
+  for (std::size_t i = 0; i < unit.size(); ++i)
+    keyed[i] = {keyOf(cellOf(unit[i].getVector3fMap().cast<double>(), step)), static_cast<std::uint32_t>(i)};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<CellKey> keys;
+  centroids.clear();
+  for (std::size_t b = 0; b < keyed.size();) {
+    std::size_t e = b;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (; e < keyed.size() && keyed[e].first == keyed[b].first; ++e) sum += unit[keyed[e].second].getVector3fMap().cast<double>();
+    keys.push_back(keyed[b].first);
+    centroids.push_back(sum / double(e - b));
+    b = e;
+  }
   return keys;
 }
 
@@ -286,7 +297,7 @@ class Resampler {
       : unit_(unit), index_(index), density_weight_(density_weight), s_(s), p_(p) {}
 
   // Projects the grid guesses of the occupied cells.
-  std::vector<Projection> projectGrid(const std::vector<CellKey>& cells) {
+  std::vector<Projection> projectGrid(const std::vector<CellKey>& cells, const std::vector<Eigen::Vector3d>& centroids) {
     std::vector<Projection> out(cells.size());
     Progress progress("RMLS projection", cells.size());
     const std::int64_t n = static_cast<std::int64_t>(cells.size());
@@ -296,7 +307,7 @@ class Resampler {
 #pragma omp for schedule(dynamic, 256)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, static_cast<std::uint64_t>(i));
-        out[i] = surface.project(cornerOf(cells[i], s_.step), s_.radius, random);
+        out[i] = surface.project(centroids[i], s_.radius, random);
         progress.advance();
       }
     }
@@ -441,8 +452,9 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
 
   const std::vector<float> density_weight = densityWeights(index, params.density_radius_in_h * s.h, params.threads);
   Resampler resampler(unit, index, density_weight, s, params);
-  const std::vector<CellKey> cells = occupiedCells(unit, s.step);
-  const std::vector<Projection> grid = resampler.projectGrid(cells);
+  std::vector<Eigen::Vector3d> centroids;
+  const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
+  const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
 
   result.cloud.fields.normals = result.cloud.fields.curvature = true;

@@ -5,7 +5,10 @@
 //
 // 1. Coordinates are normalised by the bounding-box diagonal; the Gaussian weight factor is
 //    h = mu + k * sigma of the points' mean distances to their nearest neighbours.
-// 2. Initial guess: the points snapped to the grid of step s (s * floor(p / s)), one per cell.
+// 2. Initial guess: one per occupied cell of the grid of step s (cell s * floor(p / s)), at the
+//    centroid of the cell's points rather than its corner: a guess on the surface gets a
+//    neighbourhood that meets the surface in a full disc (corners lie up to a step off it, and
+//    measured 5-25% worse against PCL's MLS), and the output keeps one point per cell.
 //    Hole filling adds guesses in empty cells next to occupied ones that the local surface passes
 //    through and that lie inside the surface: surrounded by input points (small largest angle
 //    gap). Rounds repeat until holes up to `max_hole_steps` across are closed.
