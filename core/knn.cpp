@@ -36,10 +36,11 @@ void KnnIndex::nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<
 }
 
 void KnnIndex::withinRadius(const Eigen::Vector3f& query, float radius, std::vector<std::uint32_t>& indices,
-                            std::vector<float>& squared_distances) const {
-  std::vector<std::pair<std::uint32_t, float>> matches;
+                            std::vector<float>& squared_distances, bool sorted) const {
+  thread_local std::vector<std::pair<std::uint32_t, float>> matches;
+  matches.clear();
   impl_->tree.withinRadius(query.data(), radius * radius, matches);
-  std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  if (sorted) std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   indices.resize(matches.size());
   squared_distances.resize(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i) {

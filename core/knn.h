@@ -30,9 +30,9 @@ class KnnIndex {
   void nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<std::uint32_t>& indices,
                std::vector<float>& squared_distances) const;
 
-  // All points within `radius` of `query`, nearest first. Thread-safe.
+  // All points within `radius` of `query`, nearest first unless `sorted` is false. Thread-safe.
   void withinRadius(const Eigen::Vector3f& query, float radius, std::vector<std::uint32_t>& indices,
-                    std::vector<float>& squared_distances) const;
+                    std::vector<float>& squared_distances, bool sorted = true) const;
 
   const Cloud& cloud() const;
 

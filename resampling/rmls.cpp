@@ -103,21 +103,22 @@ class HeightPolynomial {
   // u and v in units of the neighbourhood size keep the normal equations well conditioned.
   void basis(double u, double v) {
     u /= scale_, v /= scale_;
-    row_.resize(terms_);
+    row_.setZero();
     row_[0] = 1;
     if (terms_ >= 3) row_[1] = u, row_[2] = v;
     if (terms_ == 6) row_[3] = u * u, row_[4] = u * v, row_[5] = v * v;
   }
 
+  // Fixed-size 6x6 normal equations (unused terms stay zero), solved over the used block.
   Eigen::VectorXd solve(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w) {
-    Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(terms_, terms_);
-    Eigen::VectorXd atb = Eigen::VectorXd::Zero(terms_);
+    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
     for (std::size_t j = 0; j < uvw.size(); ++j) {
       basis(uvw[j].x(), uvw[j].y());
       ata.noalias() += w[j] * row_ * row_.transpose();
       atb.noalias() += w[j] * uvw[j].z() * row_;
     }
-    return ata.ldlt().solve(atb);
+    return ata.topLeftCorner(terms_, terms_).ldlt().solve(atb.head(terms_));
   }
 
   HeightFit evaluate(const Eigen::VectorXd& c, double u0, double v0) const {
@@ -135,7 +136,7 @@ class HeightPolynomial {
 
   int terms_;
   double scale_;
-  Eigen::VectorXd row_;
+  Eigen::Matrix<double, 6, 1> row_;
   std::vector<double> robust_, residuals_;
 };
 
@@ -147,13 +148,13 @@ class LocalSurface {
 
   Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
     Projection out;
-    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_);
+    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
     if (idx_.size() < 3) return out;
     offsets_.resize(idx_.size());
     weights_.resize(idx_.size());
     // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
     // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
-    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(sq_.front());
+    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(*std::min_element(sq_.begin(), sq_.end()));
     for (std::size_t j = 0; j < idx_.size(); ++j) {
       offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
       weights_[j] = density_weight_[idx_[j]] * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
@@ -191,7 +192,7 @@ class LocalSurface {
   // Offsets from a projected point to the input points within `radius` that lie on its tangent
   // plane (within twice the inlier band), for the hole test: outliers must not "surround" it.
   const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
-    index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_);
+    index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
     offsets_.clear();
     for (std::uint32_t j : idx_) {
       const Eigen::Vector3d d = unit_[j].getVector3fMap().cast<double>() - pr.point;
@@ -254,6 +255,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.hole_angle_gap = p.hole_angle_gap;
   s.ransac.inlier_distance = s.inlier_distance;
   s.ransac.confidence = p.ransac_confidence;
+  s.ransac.min_iterations = p.ransac_min_iterations;
   s.ransac.max_iterations = p.ransac_max_iterations;
   s.ransac.band_sigmas = p.band_sigmas;
   s.color = input.fields.color;

@@ -45,6 +45,7 @@ struct RmlsParams {
   int robust_iterations = 2;        // Tukey reweightings of the polynomial fit (0: plain weighted LSQ)
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;
+  int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
   int ransac_max_iterations = 100;
   unsigned seed = 1;
   int threads = 0;                  // 0: all hardware threads
