@@ -51,6 +51,7 @@ struct Settings {  // the parameters in normalised units
   double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
   std::size_t min_support;
   int robust_iterations;
+  double clean_outside_share;
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
@@ -159,8 +160,19 @@ class LocalSurface {
       offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
       weights_[j] = density_weight_[idx_[j]] * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
     }
-    const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+    WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
+    // Where the neighbourhood looks uncontaminated (nearly all weight inside the noise band, as
+    // Gaussian noise alone leaves it), the robust parts would only cost efficiency: the fit then
+    // uses every neighbour with its Gaussian weight and no reweighting, as plain MLS does.
+    const bool clean = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
+    if (clean) {
+      plane.inliers.resize(idx_.size());
+      for (std::size_t j = 0; j < idx_.size(); ++j) {
+        plane.inliers[j] = static_cast<std::uint32_t>(j);
+        weights_[j] /= density_weight_[idx_[j]];
+      }
+    }
     const Eigen::Vector3d n = plane.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
     uvw_.clear();
     inlier_weights_.clear();
@@ -177,7 +189,7 @@ class LocalSurface {
     }
     const double u0 = -plane.centroid.dot(e1), v0 = -plane.centroid.dot(e2);
     const int order = orderFor(uvw_.size());
-    const HeightFit f = HeightPolynomial(order, radius).fit(uvw_, inlier_weights_, s_.robust_iterations, u0, v0);
+    const HeightFit f = HeightPolynomial(order, radius).fit(uvw_, inlier_weights_, clean ? 0 : s_.robust_iterations, u0, v0);
     out.point = guess + plane.centroid + u0 * e1 + v0 * e2 + f.height * n;
     out.normal = (n - f.du * e1 - f.dv * e2).normalized();
     const Eigen::Vector3d toward = s_.normals && input_normal.norm() > 0 ? input_normal : s_.viewpoint - out.point;
@@ -249,6 +261,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
   s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));
   s.robust_iterations = std::max(0, p.robust_iterations);
+  s.clean_outside_share = p.clean_outside_share;
   s.max_move = p.max_move_steps * s.step;
   s.inlier_distance = p.inlier_distance > 0 ? p.inlier_distance / norm.scale : 0.5 * s.h;
   s.order = std::clamp(p.polynomial_order, 0, 2);

@@ -15,11 +15,13 @@
 // 3. Every guess gets the input points within `radius` (3 h by default), weighted by
 //    exp(-d^2 / b^2) with b the radius: as wide as PCL's MLS at the same radius, so that
 //    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.
-// 4. Its local reference plane comes from weighted RANSAC; the inliers form the reduced
-//    neighbourhood, whose weighted covariance gives plane and curvature, and whose weighted mean
-//    colour the output colour.
-// 5. A weighted polynomial of the heights over that plane is fitted to the inliers, and the guess
-//    is projected onto it; the normal comes from the polynomial's gradient. Guesses with too
+// 4. Its local reference plane comes from weighted RANSAC, with an inlier band that adapts to
+//    the noise; the inliers form the reduced neighbourhood, whose weighted covariance gives plane
+//    and curvature, and whose weighted mean colour the output colour. Points of clumps denser
+//    than the cloud usually is weigh less. Where almost no weight falls outside the band, the
+//    neighbourhood is taken as clean and fitted as plain MLS (robustness only costs efficiency).
+// 5. A weighted polynomial of the heights over that plane is fitted to the inliers (reweighted
+//    with Tukey's biweight where the neighbourhood is not clean), and the guess is projected onto it; the normal comes from the polynomial's gradient. Guesses with too
 //    little support, or too far from their surface (isolated outliers), are dropped.
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +45,7 @@ struct RmlsParams {
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
   double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed)
   int robust_iterations = 2;        // Tukey reweightings of the polynomial fit (0: plain weighted LSQ)
+  double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
