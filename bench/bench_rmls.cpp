@@ -20,6 +20,8 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/mls.h>
 
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/jet_smooth_point_set.h>
 #include <Eigen/Eigenvalues>
 
 #include "bench/timing.h"
@@ -51,6 +53,25 @@ Cloud pclMls(const Cloud& input, double radius, pcl::MovingLeastSquares<Point, P
   }
   Cloud out;
   mls.process(out);
+  return out;
+}
+
+// CGAL's jet smoothing (order-2 jet fitting, every point moved onto its jet), with the same
+// neighbourhood radius and at most 64 neighbours.
+Cloud cgalJetSmoothing(const Cloud& input, double radius) {
+  using Point3 = CGAL::Simple_cartesian<double>::Point_3;
+  std::vector<Point3> points;
+  points.reserve(input.size());
+  for (const Point& p : input) points.emplace_back(p.x, p.y, p.z);
+  CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(points, 64, CGAL::parameters::neighbor_radius(radius));
+  Cloud out;
+  for (const Point3& p : points) {
+    Point q;
+    q.x = static_cast<float>(p.x());
+    q.y = static_cast<float>(p.y());
+    q.z = static_cast<float>(p.z());
+    out.push_back(q);
+  }
   return out;
 }
 
@@ -86,6 +107,8 @@ void runCase(const AnalyticSurface& surface, const char* name, const SurfaceSamp
   Cloud local_plane, dilation;
   const double t_local = secondsOf([&] { local_plane = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::SAMPLE_LOCAL_PLANE, step); });
   const double t_dilation = secondsOf([&] { dilation = pclMls(input.cloud, ours.radius, pcl::MovingLeastSquares<Point, Point>::VOXEL_GRID_DILATION, step); });
+  Cloud jet;
+  const double t_jet = secondsOf([&] { jet = cgalJetSmoothing(input.cloud, ours.radius); });
   const double coverage_distance = 2 * step;
   const Row rows[] = {
       {"input", measureAgainst(surface, input.cloud, reference, coverage_distance), 0, input.cloud.size()},
@@ -93,11 +116,12 @@ void runCase(const AnalyticSurface& surface, const char* name, const SurfaceSamp
       {"RMLS", measureAgainst(surface, filled.cloud.cloud, reference, coverage_distance), t_holes, filled.cloud.size()},
       {"PCL MLS (no upsampling)", measureAgainst(surface, theirs, reference, coverage_distance), t_pcl, theirs.size()},
       {"PCL MLS SAMPLE_LOCAL_PLANE", measureAgainst(surface, local_plane, reference, coverage_distance), t_local, local_plane.size()},
-      {"PCL MLS VOXEL_GRID_DILATION", measureAgainst(surface, dilation, reference, coverage_distance), t_dilation, dilation.size()}};
+      {"PCL MLS VOXEL_GRID_DILATION", measureAgainst(surface, dilation, reference, coverage_distance), t_dilation, dilation.size()},
+      {"CGAL jet smoothing (1 thread)", measureAgainst(surface, jet, reference, coverage_distance), t_jet, jet.size()}};
   std::printf("  %s, %s (radius %.1f mm, h %.1f mm)\n", surface.name().c_str(), name, ours.radius * 1e3, ours.h * 1e3);
   for (const Row& r : rows) printRow(r);
-  std::printf("    ratios vs PCL MLS (no upsampling): rms %.3f  time (no hole filling) %.3f\n", rows[1].error.rms / rows[3].error.rms,
-              t_ours / t_pcl);
+  std::printf("    ratios vs PCL MLS (no upsampling): rms %.3f  time (no hole filling) %.3f;  rms vs CGAL jet smoothing %.3f\n",
+              rows[1].error.rms / rows[3].error.rms, t_ours / t_pcl, rows[1].error.rms / rows[6].error.rms);
 }
 
 // The second largest plane of a scene (the first is the floor in a table scan), by PCL's RANSAC
