@@ -67,20 +67,21 @@ class ChainedNearest {
 
   // `chained`: the previous call was for the point just before this one in the spatial order.
   void search(const Eigen::Vector3f& q, bool chained) {
-    const float bound = chained && idx_.size() == k_ ? boundFromPrevious(cloud_, q, idx_) : std::numeric_limits<float>::max();
+    const float bound = chained && indices.size() == k_ ? boundFromPrevious(cloud_, q, indices) : std::numeric_limits<float>::max();
     tree_.gatherNearest(q.data(), k_, bound, found_);
     if (found_.size() < k_ && bound < std::numeric_limits<float>::max())
       tree_.gatherNearest(q.data(), k_, std::numeric_limits<float>::max(), found_);
-    idx_.resize(found_.size());
-    sq_.resize(found_.size());
+    indices.resize(found_.size());
+    squared_distances.resize(found_.size());
     for (std::size_t j = 0; j < found_.size(); ++j) {
-      sq_[j] = found_[j].first;
-      idx_[j] = found_[j].second;
+      squared_distances[j] = found_[j].first;
+      indices[j] = found_[j].second;
     }
   }
 
-  std::vector<std::uint32_t> idx_;
-  std::vector<float> sq_;
+  // The last search's neighbours, in no particular order.
+  std::vector<std::uint32_t> indices;
+  std::vector<float> squared_distances;
 
  private:
   const detail::KdTree& tree_;
@@ -111,12 +112,12 @@ void forEachNeighbourhood(const KnnIndex& index, std::size_t k, float radius, in
       const std::uint32_t i = order[pos];
       const Eigen::Vector3f q = cloud[i].getVector3fMap();
       if (radius > 0) {
-        index.withinRadius(q, radius, idx, sq);
+        index.withinRadius(q, radius, idx, sq, false);
         visit(i, idx.data(), sq.data(), idx.size());
       } else {
         knn.search(q, previous == pos - 1);
         previous = pos;
-        visit(i, knn.idx_.data(), knn.sq_.data(), knn.idx_.size());
+        visit(i, knn.indices.data(), knn.squared_distances.data(), knn.indices.size());
       }
       if (pos % kChunk == 0) progress.advance(std::min<std::int64_t>(kChunk, n - pos));
     }
