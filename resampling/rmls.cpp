@@ -55,7 +55,7 @@ struct Settings {  // the parameters in normalised units
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
-  bool color, normals;
+  bool normals;
   Eigen::Vector3d viewpoint;
 };
 
@@ -271,7 +271,6 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.ransac.min_iterations = p.ransac_min_iterations;
   s.ransac.max_iterations = p.ransac_max_iterations;
   s.ransac.band_sigmas = p.band_sigmas;
-  s.color = input.fields.color;
   s.normals = input.fields.normals;
   s.viewpoint = norm.toUnit(Eigen::Vector3d::Zero());
   return s;
