@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/knn.h"
+#include "core/statistics.h"
 
 namespace kitchenmap {
 namespace {
@@ -57,8 +58,7 @@ double medianPointSpacing(const Cloud& cloud, std::size_t samples) {
     float sq[2];
     if (index.nearest(cloud[i].getVector3fMap(), 2, idx, sq) == 2) spacing.push_back(std::sqrt(sq[1]));
   }
-  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-  return spacing[spacing.size() / 2];
+  return median(std::move(spacing));
 }
 
 PcaAlignmentResult alignByPca(const Cloud& source, const Cloud& target, const PcaAlignmentParams& params) {

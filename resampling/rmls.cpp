@@ -12,6 +12,7 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/weighted_ransac.h"
+#include "core/statistics.h"
 
 namespace kitchenmap {
 namespace {
@@ -86,9 +87,7 @@ class HeightPolynomial {
     for (int it = 0; it < robust_iterations && c.allFinite(); ++it) {
       residuals_.resize(uvw.size());
       for (std::size_t j = 0; j < uvw.size(); ++j) residuals_[j] = std::abs(uvw[j].z() - evaluate(c, uvw[j].x(), uvw[j].y()).height);
-      std::vector<double> sorted = residuals_;
-      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-      const double sigma = 1.4826 * sorted[sorted.size() / 2];
+      const double sigma = 1.4826 * median(residuals_);
       if (!(sigma > 0)) break;
       const double cutoff = 4.685 * sigma;
       for (std::size_t j = 0; j < uvw.size(); ++j) {
@@ -242,10 +241,6 @@ double weightFactor(const Cloud& unit, const KnnIndex& index, const RmlsParams& 
                          for (std::size_t j = 0; j < n; ++j) sum += std::sqrt(double(sq[j]));
                          mean[i] = n > 1 ? sum / double(n - 1) : 0.0;
                        });
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   const double mu = median(mean);
   for (double& m : mean) m = std::abs(m - mu);
   const double sigma = 1.4826 * median(mean);
@@ -418,9 +413,7 @@ std::vector<float> densityWeights(const KnnIndex& index, double radius, int thre
   if (!(radius > 0)) return count;
   forEachNeighbourhood(index, 0, static_cast<float>(radius), threads, "RMLS density",
                        [&count](std::size_t i, const std::uint32_t*, const float*, std::size_t n) { count[i] = float(std::max<std::size_t>(1, n)); });
-  std::vector<float> sorted = count;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const float typical = sorted[sorted.size() / 2];
+  const float typical = median(count);
   for (float& c : count) c = std::min(1.0f, typical / c);
   return count;
 }

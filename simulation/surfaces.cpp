@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/knn.h"
+#include "core/statistics.h"
 
 namespace kitchenmap {
 namespace {
@@ -139,8 +140,7 @@ SurfaceError measureAgainst(const AnalyticSurface& surface, const Cloud& points,
   double sum_sq = 0;
   for (double x : d) sum_sq += x * x;
   e.rms = std::sqrt(sum_sq / double(d.size()));
-  std::nth_element(d.begin(), d.begin() + d.size() * 95 / 100, d.end());
-  e.p95 = d[d.size() * 95 / 100];
+  e.p95 = quantile(d, 0.95);
   const KnnIndex index(points);
   std::size_t covered = 0;
   for (const Eigen::Vector3d& r : reference) {
