@@ -5,13 +5,9 @@
 #include "core/knn.h"
 
 namespace kitchenmap {
-namespace {
-
-// Mean distance of every point to its k nearest other points.
-std::vector<float> meanNeighbourDistances(const Cloud& cloud, std::size_t k, int threads) {
-  const KnnIndex index(cloud, threads);
-  std::vector<float> mean(cloud.size(), 0.0f);
-  forEachNeighbourhood(index, k + 1, 0.0f, threads, "outlier removal",
+std::vector<float> meanNeighbourDistances(const KnnIndex& index, std::size_t k, int threads, const char* stage) {
+  std::vector<float> mean(index.size(), 0.0f);
+  forEachNeighbourhood(index, k + 1, 0.0f, threads, stage,
                        [&mean](std::size_t i, const std::uint32_t*, const float* sq, std::size_t found) {
                          // The point itself adds its distance 0 (exactly, so the sum is PCL's).
                          double sum = 0.0;
@@ -21,15 +17,14 @@ std::vector<float> meanNeighbourDistances(const Cloud& cloud, std::size_t k, int
   return mean;
 }
 
-}  // namespace
-
 OutlierRemovalResult findStatisticalOutliers(const Cloud& cloud, const OutlierRemovalParams& params) {
   OutlierRemovalResult result;
   result.inlier.assign(cloud.size(), true);
   result.kept = cloud.size();
   if (cloud.size() < 3 || params.neighbours < 1) return result;
   const std::size_t k = std::min<std::size_t>(params.neighbours, cloud.size() - 1);
-  const std::vector<float> mean = meanNeighbourDistances(cloud, k, params.threads);
+  const KnnIndex index(cloud, params.threads);
+  const std::vector<float> mean = meanNeighbourDistances(index, k, params.threads, "outlier removal");
   // Sums in double over the float means, the sample (n - 1) variance: PCL's exact arithmetic,
   // so that the same cloud keeps exactly the same points.
   double sum = 0.0, sum_sq = 0.0;

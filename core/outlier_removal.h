@@ -24,4 +24,9 @@ struct OutlierRemovalResult {
 
 OutlierRemovalResult findStatisticalOutliers(const Cloud& cloud, const OutlierRemovalParams& params);
 
+class KnnIndex;
+// The mean distance of every indexed point to its k nearest other points (the statistic of
+// eq. 1), in index order; progress is shown under `stage`.
+std::vector<float> meanNeighbourDistances(const KnnIndex& index, std::size_t k, int threads, const char* stage);
+
 }  // namespace kitchenmap

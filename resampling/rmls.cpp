@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/features.h"
 #include "core/knn.h"
+#include "core/outlier_removal.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/weighted_ransac.h"
@@ -233,16 +234,10 @@ class LocalSurface {
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
 // sigma estimated robustly (median, scaled median absolute deviation): sparse outliers have huge
 // mean distances and would otherwise inflate h and with it every neighbourhood.
-double weightFactor(const Cloud& unit, const KnnIndex& index, const RmlsParams& p) {
-  std::vector<double> mean(unit.size(), 0.0);
-  forEachNeighbourhood(index, static_cast<std::size_t>(p.weight_neighbours) + 1, 0.0f, p.threads, "RMLS weights",
-                       [&mean](std::size_t i, const std::uint32_t*, const float* sq, std::size_t n) {
-                         double sum = 0;
-                         for (std::size_t j = 0; j < n; ++j) sum += std::sqrt(double(sq[j]));
-                         mean[i] = n > 1 ? sum / double(n - 1) : 0.0;
-                       });
+double weightFactor(const KnnIndex& index, const RmlsParams& p) {
+  std::vector<float> mean = meanNeighbourDistances(index, static_cast<std::size_t>(p.weight_neighbours), p.threads, "RMLS weights");
   const double mu = median(mean);
-  for (double& m : mean) m = std::abs(m - mu);
+  for (float& m : mean) m = static_cast<float>(std::abs(m - mu));
   const double sigma = 1.4826 * median(mean);
   return std::max(mu + p.weight_stddev_multiplier * sigma, 1e-12);
 }
@@ -452,7 +447,7 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   Cloud unit = input.cloud;
   for (Point& p : unit) p.getVector3fMap() = norm.toUnit(p.getVector3fMap().cast<double>()).cast<float>();
   const KnnIndex index(unit, params.threads);
-  const Settings s = settingsFor(params, norm, weightFactor(unit, index, params), input);
+  const Settings s = settingsFor(params, norm, weightFactor(index, params), input);
   result.h = s.h * norm.scale;
   result.radius = s.radius * norm.scale;
   result.inlier_distance = s.inlier_distance * norm.scale;
