@@ -16,14 +16,22 @@ std::size_t drawWeighted(const std::vector<double>& cumulative, Random& random) 
   return static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin());
 }
 
-double hypothesisScore(const Eigen::Vector3d* points, const double* weights, std::size_t n, const Eigen::Vector3d& normal,
-                       double offset, double t) {
-  double score = 0;
+struct HypothesisScore {
+  double score = 0;          // sum of w * (1 - (d / t)^2) over d < t
+  double inlier_weight = 0;  // sum of w over d < t
+};
+
+HypothesisScore scoreHypothesis(const Eigen::Vector3d* points, const double* weights, std::size_t n,
+                                const Eigen::Vector3d& normal, double offset, double t) {
+  HypothesisScore s;
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = std::abs(normal.dot(points[i]) + offset) / t;
-    if (d < 1) score += weights[i] * (1 - d * d);
+    const double distance = std::abs(normal.dot(points[i]) + offset);
+    if (!(distance < t)) continue;
+    const double d = distance / t;
+    s.score += weights[i] * (1 - d * d);
+    s.inlier_weight += weights[i];
   }
-  return score;
+  return s;
 }
 
 void collectInliers(const Eigen::Vector3d* points, const double* weights, std::size_t n, const Eigen::Vector3d& normal,
@@ -97,14 +105,13 @@ WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const dou
     if (cross.squaredNorm() < 1e-24 * std::max(1e-300, (b - a).squaredNorm() * (c - a).squaredNorm())) continue;
     const Eigen::Vector3d normal = cross.normalized();
     const double offset = -normal.dot(a);
-    const double score = hypothesisScore(points, weights, n, normal, offset, t);
-    if (score <= best_score) continue;
-    best_score = score;
+    const HypothesisScore scored = scoreHypothesis(points, weights, n, normal, offset, t);
+    if (scored.score <= best_score) continue;
+    best_score = scored.score;
     best_normal = normal;
     best_offset = offset;
     // Iterations needed for `confidence`, from the inlier weight share of the best so far.
-    collectInliers(points, weights, n, normal, offset, t, fit);
-    const double share = std::clamp(fit.inlier_weight_share, 1e-6, 1.0 - 1e-12);
+    const double share = std::clamp(scored.inlier_weight / running, 1e-6, 1.0 - 1e-12);
     needed = std::log(1 - params.confidence) / std::log(1 - share * share * share);
   }
   if (best_score < 0) return fit;
