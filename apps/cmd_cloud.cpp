@@ -66,14 +66,6 @@ CLI::App* addInOut(CLI::App& app, const char* name, const char* help, CloudIo& i
   return sub;
 }
 
-void report(const CloudIo& io, const nlohmann::json& figures) {
-  if (io.json) {
-    std::printf("%s\n", figures.dump().c_str());
-    return;
-  }
-  for (const auto& [key, value] : figures.items()) std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
-}
-
 }  // namespace
 
 void addInfoCommand(CLI::App& app, Run& run) {
@@ -101,8 +93,8 @@ void addFilterCommand(CLI::App& app, Run& run) {
     params->threads = io->common.threads;
     const OutlierRemovalResult r = findStatisticalOutliers(in.cloud, *params);
     writeCloud(io->out, selectPoints(in, r.inlier));
-    report(*io, {{"input_points", in.size()}, {"kept", r.kept}, {"removed", in.size() - r.kept},
-                 {"mean_distance", r.mean_distance}, {"stddev", r.stddev}, {"threshold", r.threshold}});
+    printFigures({{"input_points", in.size()}, {"kept", r.kept}, {"removed", in.size() - r.kept},
+                 {"mean_distance", r.mean_distance}, {"stddev", r.stddev}, {"threshold", r.threshold}}, io->json);
     return static_cast<int>(kSuccess);
   });
 }
@@ -122,7 +114,7 @@ void addNormalsCommand(CLI::App& app, Run& run) {
     estimateNormals(d.cloud, *params);
     d.fields.normals = d.fields.curvature = true;
     writeCloud(io->out, d);
-    report(*io, {{"points", d.size()}});
+    printFigures({{"points", d.size()}}, io->json);
     return static_cast<int>(kSuccess);
   });
 }
@@ -148,8 +140,8 @@ void addFeaturesCommand(CLI::App& app, Run& run) {
     const std::vector<bool> b = findBoundaryPoints(d.cloud, *boundary);
     const EdgeResult e = findEdgePoints(d.cloud, *edges);
     writeCloud(io->out, d, {{"boundary", {b.begin(), b.end()}}, {"edge", {e.edge.begin(), e.edge.end()}}});
-    report(*io, {{"points", d.size()}, {"boundary_points", countSet(b)}, {"edge_points", countSet(e.edge)},
-                 {"edge_threshold", e.threshold}});
+    printFigures({{"points", d.size()}, {"boundary_points", countSet(b)}, {"edge_points", countSet(e.edge)},
+                 {"edge_threshold", e.threshold}}, io->json);
     return static_cast<int>(kSuccess);
   });
 }
@@ -163,7 +155,7 @@ void addReduceCommand(CLI::App& app, Run& run) {
     const CloudData in = readCloud(io->in);
     const CloudData out = reduceToVoxelCentroids(in, *params);
     writeCloud(io->out, out);
-    report(*io, {{"input_points", in.size()}, {"points", out.size()}});
+    printFigures({{"input_points", in.size()}, {"points", out.size()}}, io->json);
     return static_cast<int>(kSuccess);
   });
 }

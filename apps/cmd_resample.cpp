@@ -47,9 +47,7 @@ void addResampleCommand(CLI::App& app, Run& run) {
     const nlohmann::json j = {{"input_points", in.size()}, {"points", r.cloud.size()}, {"grid_points", r.grid_points},
                               {"hole_points", r.hole_points}, {"dropped", r.dropped}, {"h", r.h},
                               {"radius", r.radius}, {"inlier_distance", r.inlier_distance}};
-    if (o->json) std::printf("%s\n", j.dump().c_str());
-    else
-      for (const auto& [key, value] : j.items()) std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
+    printFigures(j, o->json);
     return static_cast<int>(kSuccess);
   });
 }

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/errors.h"
 #include "core/progress.h"
 
@@ -34,6 +36,14 @@ void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body) {
       return static_cast<int>(kSuccess);
     };
   });
+}
+
+void printFigures(const nlohmann::json& figures, bool json) {
+  if (json) {
+    std::printf("%s\n", figures.dump().c_str());
+    return;
+  }
+  for (const auto& [key, value] : figures.items()) std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
 }
 
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
 namespace kitchenmap::app {
 
@@ -28,6 +29,9 @@ void addCommonOptions(CLI::App& sub, CommonOptions& options);
 // When `sub` is chosen, sets `run` to `body`, or to printing the effective config when
 // --print-config was given. `options` must outlive the run.
 void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body);
+
+// Prints a command's figures: one JSON object with --json, else a "key: value" line each.
+void printFigures(const nlohmann::json& figures, bool json);
 
 // "x,y,z" -> vector; InputError naming `option` otherwise.
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option);
