@@ -30,10 +30,11 @@ Cloud clusteredCloud(std::size_t n, unsigned seed) {
   return c;
 }
 
-std::vector<float> bruteForceDistances(const Cloud& c, std::size_t i) {
+// Squared distances from `query` to every point, ascending, computed as the tree computes them.
+std::vector<float> bruteForceDistances(const Cloud& c, const Eigen::Vector3f& query) {
   std::vector<float> d;
   for (const Point& q : c) {
-    const float dx = c[i].x - q.x, dy = c[i].y - q.y, dz = c[i].z - q.z;
+    const float dx = query.x() - q.x, dy = query.y() - q.y, dz = query.z() - q.z;
     d.push_back(dx * dx + dy * dy + dz * dz);
   }
   std::sort(d.begin(), d.end());
@@ -60,7 +61,7 @@ TEST_P(AllNeighbourhoods, EqualBruteForce) {
                        });
   for (std::size_t i = 0; i < c.size(); ++i) {
     ASSERT_EQ(visits[i], 1);
-    std::vector<float> truth = bruteForceDistances(c, i);
+    std::vector<float> truth = bruteForceDistances(c, c[i].getVector3fMap());
     truth.resize(k);
     ASSERT_EQ(got[i], truth) << "point " << i;
   }
@@ -78,13 +79,12 @@ TEST(KnnIndex, SingleQueriesAreSortedAndExact) {
   std::vector<std::uint32_t> idx;
   std::vector<float> sq;
   for (std::size_t i = 0; i < c.size(); i += 37) {
-    index.nearest(Eigen::Vector3f(c[i].x + 0.01f, c[i].y, c[i].z), 10, idx, sq);
+    const Eigen::Vector3f query(c[i].x + 0.01f, c[i].y, c[i].z);
+    index.nearest(query, 10, idx, sq);
     ASSERT_EQ(idx.size(), 10u);
     EXPECT_TRUE(std::is_sorted(sq.begin(), sq.end()));
-    std::vector<float> truth;
-    for (const Point& q : c) truth.push_back((q.getVector3fMap() - Eigen::Vector3f(c[i].x + 0.01f, c[i].y, c[i].z)).squaredNorm());
-    std::sort(truth.begin(), truth.end());
-    for (int j = 0; j < 10; ++j) EXPECT_NEAR(sq[j], truth[j], 1e-6f * truth[j]);  // summation order differs
+    const std::vector<float> truth = bruteForceDistances(c, query);
+    for (int j = 0; j < 10; ++j) EXPECT_EQ(sq[j], truth[j]);
   }
 }
 
@@ -95,11 +95,8 @@ TEST(KnnIndex, RadiusSearchFindsEveryPointInside) {
   std::vector<float> sq;
   for (std::size_t i = 0; i < c.size(); i += 41) {
     index.withinRadius(c[i].getVector3fMap(), 0.05f, idx, sq);
-    std::size_t inside = 0;
-    for (const Point& q : c) {
-      const float dx = c[i].x - q.x, dy = c[i].y - q.y, dz = c[i].z - q.z;
-      inside += dx * dx + dy * dy + dz * dz <= 0.05f * 0.05f;
-    }
+    const std::vector<float> truth = bruteForceDistances(c, c[i].getVector3fMap());
+    const auto inside = static_cast<std::size_t>(std::upper_bound(truth.begin(), truth.end(), 0.05f * 0.05f) - truth.begin());
     EXPECT_EQ(idx.size(), inside);
     EXPECT_TRUE(std::is_sorted(sq.begin(), sq.end()));
   }
