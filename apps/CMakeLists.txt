@@ -5,7 +5,10 @@ add_executable(kitchenmap
   cmd_acquire.cpp
   cmd_align.cpp
   cmd_cloud.cpp
+  cmd_merge.cpp
+  cmd_register.cpp
   cmd_resample.cpp
+  registration_options.cpp
 )
 target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
-target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_resampling CLI11::CLI11)
+target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling CLI11::CLI11)

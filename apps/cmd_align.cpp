@@ -12,12 +12,6 @@
 namespace kitchenmap::app {
 namespace {
 
-nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return rows;
-}
-
 struct AlignOptions {
   std::string source, target, out;
   bool json = false;

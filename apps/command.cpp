@@ -46,6 +46,12 @@ void printFigures(const nlohmann::json& figures, bool json) {
   for (const auto& [key, value] : figures.items()) std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
 }
 
+nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option) {
   std::istringstream in(text);
   Eigen::Vector3f v;

@@ -33,6 +33,9 @@ void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body);
 // Prints a command's figures: one JSON object with --json, else a "key: value" line each.
 void printFigures(const nlohmann::json& figures, bool json);
 
+// A 4x4 matrix as a nested row-major list.
+nlohmann::json matrixJson(const Eigen::Matrix4d& m);
+
 // "x,y,z" -> vector; InputError naming `option` otherwise.
 Eigen::Vector3f parseVector3(const std::string& text, const std::string& option);
 
@@ -45,6 +48,8 @@ void addReduceCommand(CLI::App& app, Run& run);
 void addAlignPcaCommand(CLI::App& app, Run& run);
 void addAcquireCommand(CLI::App& app, Run& run);
 void addResampleCommand(CLI::App& app, Run& run);
+void addRegisterCommand(CLI::App& app, Run& run);
+void addMergeCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.
 std::string defaultSessionDirectory();

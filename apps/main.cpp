@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   app::addReduceCommand(app, run);
   app::addAlignPcaCommand(app, run);
   app::addAcquireCommand(app, run);
+  app::addRegisterCommand(app, run);
+  app::addMergeCommand(app, run);
   app::addResampleCommand(app, run);
   try {
     app.parse(argc, argv);

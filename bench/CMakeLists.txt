@@ -8,3 +8,12 @@ include(CGAL_Eigen3_support)
 add_executable(bench_rmls bench_rmls.cpp)
 target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simulation pcl_surface pcl_search pcl_kdtree
   pcl_segmentation pcl_sample_consensus pcl_filters CGAL::CGAL CGAL::Eigen3_support)
+
+add_executable(bench_registration bench_registration.cpp)
+target_compile_definitions(bench_registration PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
+target_link_libraries(bench_registration PRIVATE kitchenmap_registration kitchenmap_ground_truth pcl_registration
+  pcl_features pcl_filters pcl_kdtree pcl_search)
+
+add_executable(bench_merge bench_merge.cpp)
+target_compile_definitions(bench_merge PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
+target_link_libraries(bench_merge PRIVATE kitchenmap_registration kitchenmap_ground_truth)

@@ -24,20 +24,7 @@
 
 namespace {
 using namespace kitchenmap;
-using bench::secondsOf;
-
-// Runs ours and theirs alternately `repeats` times and keeps each one's fastest run: on a shared
-// machine, the minimum is the time least disturbed by other work, and alternating exposes both
-// to the same disturbances.
-std::pair<double, double> fastestAlternating(int repeats, const std::function<void()>& ours,
-                                             const std::function<void()>& theirs) {
-  double best_ours = 1e300, best_theirs = 1e300;
-  for (int i = 0; i < repeats; ++i) {
-    best_ours = std::min(best_ours, secondsOf(ours));
-    best_theirs = std::min(best_theirs, secondsOf(theirs));
-  }
-  return {best_ours, best_theirs};
-}
+using bench::fastestAlternating;
 
 void compareOutlierRemoval(const Cloud& cloud, int repeats, int threads) {
   OutlierRemovalResult ours;

@@ -5,6 +5,7 @@ add_library(kitchenmap_core
   atomic_file.cpp
   cloud.cpp
   cloud_io.cpp
+  color.cpp
   detail/cloud_builder.cpp
   detail/columns.cpp
   detail/kdtree.cpp

@@ -30,6 +30,8 @@ PrincipalFrame principalFrame(const Cloud& cloud) {
   return f;
 }
 
+}  // namespace
+
 double overlapShare(const Cloud& source, const Eigen::Matrix4d& t, const KnnIndex& target, double distance,
                     std::size_t samples) {
   const std::size_t stride = std::max<std::size_t>(1, source.size() / std::max<std::size_t>(1, samples));
@@ -45,8 +47,6 @@ double overlapShare(const Cloud& source, const Eigen::Matrix4d& t, const KnnInde
   }
   return tried ? double(hits) / double(tried) : 0.0;
 }
-
-}  // namespace
 
 double medianPointSpacing(const Cloud& cloud, std::size_t samples) {
   if (cloud.size() < 2) return 0.0;

@@ -27,6 +27,12 @@ struct PcaAlignmentResult {
 // InputError-free: clouds with fewer than 3 points give the centroid translation only.
 PcaAlignmentResult alignByPca(const Cloud& source, const Cloud& target, const PcaAlignmentParams& params);
 
+class KnnIndex;
+// The share of up to `samples` evenly spread source points that, moved by `source_to_target`,
+// have a target point within `distance` metres.
+double overlapShare(const Cloud& source, const Eigen::Matrix4d& source_to_target, const KnnIndex& target,
+                    double distance, std::size_t samples);
+
 // Median distance from a point to its nearest other point, over up to `samples` points.
 double medianPointSpacing(const Cloud& cloud, std::size_t samples = 1000);
 

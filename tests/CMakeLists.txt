@@ -34,3 +34,7 @@ target_compile_definitions(test_apps PRIVATE KITCHENMAP_EXE="$<TARGET_FILE:kitch
 target_link_libraries(test_apps PRIVATE kitchenmap_test_support GTest::gtest_main)
 add_dependencies(test_apps kitchenmap)
 gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)
+
+add_executable(test_registration registration/test_registration.cpp)
+target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenmap_ground_truth kitchenmap_registration GTest::gtest_main)
+gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)

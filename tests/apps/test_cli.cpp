@@ -104,6 +104,42 @@ TEST(Cli, AlignPcaWritesATransform) {
   EXPECT_EQ(lines(test::readText(d.file("t.txt"))), 4);
 }
 
+TEST(Cli, RegisterPrintsJsonAndWritesTheTransform) {
+  test::ScratchDir d;
+  const std::string bunny = test::sharedData("registration/bunny/");
+  const Outcome o = run("register --quiet --json " + bunny + "bun045.ply " + bunny + "bun000.ply --out " + d.file("t.txt"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["status"], "ok");
+  for (const char* key : {"fitness", "rmse", "iterations", "seconds", "transform"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["transform"].size(), 4u);
+  EXPECT_GT(j["fitness"].get<double>(), 0.5);
+  // The written file holds the printed transform; as --init it is a start that stays put.
+  const Outcome again = run("register --quiet --json " + bunny + "bun045.ply " + bunny + "bun000.ply --init " + d.file("t.txt"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto k = nlohmann::json::parse(again.out);
+  for (int r = 0; r < 3; ++r)
+    EXPECT_NEAR(k["transform"][r][3].get<double>(), j["transform"][r][3].get<double>(), 1e-4);
+}
+
+TEST(Cli, RegisterWithoutOverlapIsExitThreeAndWritesNothing) {
+  test::ScratchDir d;
+  const CloudData bunny = readCloud(test::sharedData("registration/bunny/bun000.ply"));
+  std::vector<bool> top(bunny.size()), bottom(bunny.size());
+  float lo = INFINITY, hi = -INFINITY;
+  for (const Point& p : bunny.cloud) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+  for (std::size_t i = 0; i < bunny.size(); ++i) {
+    top[i] = bunny.cloud[i].y > lo + 0.67f * (hi - lo);
+    bottom[i] = bunny.cloud[i].y < lo + 0.33f * (hi - lo);
+  }
+  writeCloud(d.file("top.pcd"), selectPoints(bunny, top));
+  writeCloud(d.file("bottom.pcd"), selectPoints(bunny, bottom));
+  const Outcome o = run("register --quiet --json " + d.file("top.pcd") + " " + d.file("bottom.pcd") + " --out " + d.file("t.txt"));
+  EXPECT_EQ(o.exit_code, 3) << o.out << o.err;
+  EXPECT_NE(nlohmann::json::parse(o.out)["status"], "ok");
+  EXPECT_FALSE(std::filesystem::exists(d.file("t.txt")));
+}
+
 TEST(Cli, AcquireTheDemoSession) {
   test::ScratchDir d;
   const Outcome o = run("acquire -q -o " + d.file("out"));

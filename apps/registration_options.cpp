@@ -1,0 +1,50 @@
+#include "apps/registration_options.h"
+
+#include <map>
+
+namespace kitchenmap::app {
+namespace {
+
+template <typename Enum>
+CLI::Option* addChoice(CLI::App& sub, const std::string& name, Enum& value, const std::map<std::string, Enum>& choices,
+                       const std::string& help) {
+  return sub.add_option(name, value, help)->transform(CLI::CheckedTransformer(choices, CLI::ignore_case))->capture_default_str();
+}
+
+}  // namespace
+
+void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
+  const std::string g = "Registration";
+  addChoice(sub, "--correspondence", p.correspondence, {{"3d", CorrespondenceKind::Point}, {"nd", CorrespondenceKind::Feature}},
+            "Correspondence search: 3d (xyz) or nd (xyz + weighted colour, normal, curvature)")->group(g);
+  addChoice(sub, "--rejection", p.rejection,
+            {{"none", RejectionKind::None}, {"distance", RejectionKind::Distance}, {"statistical", RejectionKind::Statistical}},
+            "Rejection of unlikely matches: none, distance, statistical (Zhang's adaptive threshold)")->group(g);
+  addChoice(sub, "--estimator", p.estimator,
+            {{"svd", EstimatorKind::Svd}, {"point-to-plane", EstimatorKind::PointToPlane}, {"robust", EstimatorKind::RobustPointToPlane}},
+            "Transform estimation: svd (point-to-point), point-to-plane, robust (Ceres, robust loss)")->group(g);
+  addChoice(sub, "--loss", p.loss, {{"huber", RobustLoss::Huber}, {"cauchy", RobustLoss::Cauchy}},
+            "Loss of the robust estimator")->group(g);
+  addChoice(sub, "--initialisation", p.initialisation,
+            {{"auto", InitialisationKind::Auto}, {"pca", InitialisationKind::Pca}, {"global", InitialisationKind::Global},
+             {"none", InitialisationKind::None}},
+            "Start when no pose is known: auto (PCA, then FPFH global alignment when poor), pca, global, none")->group(g);
+  sub.add_option("--voxel", p.voxel, "Resolution in metres: model reduction voxel, unit of the other distances (0: from the data)")->capture_default_str()->group(g);
+  sub.add_option("--max-model-points", p.max_model_points, "Automatic voxel: coarsen until the model holds about this many points")->capture_default_str()->group(g);
+  sub.add_option("--normal-neighbours", p.normal_neighbours, "Neighbours for normals and curvature")->capture_default_str()->group(g);
+  sub.add_option("--data-points", p.data_points, "Source points driving the iteration (feature points plus an even subset)")->capture_default_str()->group(g);
+  sub.add_option("--feature-stddev", p.feature_stddev, "d_F: feature points have curvature above mean + d_F sigma")->capture_default_str()->group(g);
+  sub.add_option("--color-weight", p.color_weight_in_voxels, "nD: voxels per CIELAB unit")->capture_default_str()->group(g);
+  sub.add_option("--normal-weight", p.normal_weight_in_voxels, "nD: voxels per unit of normal difference")->capture_default_str()->group(g);
+  sub.add_option("--curvature-weight", p.curvature_weight_in_voxels, "nD: voxels per unit of curvature")->capture_default_str()->group(g);
+  sub.add_option("--max-distance", p.max_distance_in_voxels, "Distance rejection limit, in voxels")->capture_default_str()->group(g);
+  sub.add_option("--loss-scale", p.loss_scale_in_voxels, "Robust loss scale, in voxels")->capture_default_str()->group(g);
+  sub.add_option("--max-iterations", p.max_iterations, "ICP iterations at most")->capture_default_str()->group(g);
+  sub.add_option("--rotation-epsilon", p.rotation_epsilon, "Converged when an iteration rotates less (radians) ...")->capture_default_str()->group(g);
+  sub.add_option("--translation-epsilon", p.translation_epsilon_in_voxels, "... and moves less (voxels)")->capture_default_str()->group(g);
+  sub.add_option("--inlier-distance", p.inlier_distance_in_voxels, "Fitness counts source points this close to the target, in voxels")->capture_default_str()->group(g);
+  sub.add_option("--min-fitness", p.min_fitness, "Below this fitness the status is low_overlap")->capture_default_str()->group(g);
+  sub.add_flag("!--keep-outliers", p.remove_outliers, "Skip the statistical outlier removal of step 1")->group(g);
+}
+
+}  // namespace kitchenmap::app

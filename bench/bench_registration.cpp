@@ -1,0 +1,293 @@
+// Registration against PCL, side by side in one run, scored against exact ground truth.
+//
+//   build/bench/bench_registration [--section bunny|basin|colour|all] [--starts N] [--threads N]
+//                                  [--color-weight VOXELS_PER_CIELAB_UNIT] [--ours-only 1]
+//
+// bunny:  bun045 -> bun000 (34 degrees apart) from the identity start: RnDICP's whole pipeline
+//         (outlier removal, normals, reduction, initialisation, ICP) from the clouds as read, vs
+//         PCL's IterativeClosestPointWithNormals (1 cm, 100 iterations, epsilon 1e-10, normals
+//         from 15 neighbours computed beforehand and not timed). Errors against bun.conf.
+// basin:  random starts (rotation up to 30/60/90 degrees about random axes through the centroid,
+//         offset up to 10 cm) on bun045 -> bun000 and on two crops of fragment.pcd (~75%
+//         overlap); success = rotation error < 1 degree and translation error < 5 mm.
+// colour: the dominant plane of frag_115.ply flattened onto its fit (a flat textured surface),
+//         two crops (~60% overlap), in-plane starts: nD (with colour) against 3D search.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/gicp.h>
+#include <pcl/registration/icp.h>
+
+#include "bench/timing.h"
+#include "core/cloud_io.h"
+#include "core/random.h"
+#include "core/weighted_ransac.h"
+#include "registration/registration.h"
+#include "tests/support/ground_truth.h"
+
+namespace {
+using namespace kitchenmap;
+using bench::fastestAlternating;
+
+const std::string kData = KITCHENMAP_SHARED_DATA;
+
+struct Pair {
+  std::string name;
+  CloudData source, target;
+  Eigen::Matrix4d truth;  // source -> target
+};
+
+Pair bunnyPair() {
+  const std::string dir = kData + "/registration/bunny/";
+  auto poses = truth::readStanfordConf(dir + "bun.conf");
+  return {"bunny bun045->bun000", readCloud(dir + "bun045.ply"), readCloud(dir + "bun000.ply"),
+          (poses.at("bun000.ply").inverse() * poses.at("bun045.ply")).matrix()};
+}
+
+Eigen::Matrix4d aboutCentroid(const Eigen::Matrix4d& motion, const Cloud& cloud) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const Point& p : cloud) c += p.getVector3fMap().cast<double>();
+  c /= double(cloud.size());
+  Eigen::Matrix4d to = Eigen::Matrix4d::Identity(), back = Eigen::Matrix4d::Identity();
+  to.topRightCorner<3, 1>() = -c;
+  back.topRightCorner<3, 1>() = c;
+  return back * motion * to;
+}
+
+// Normals for PCL's variants, from 15 neighbours, into a copy.
+Cloud::Ptr withPclNormals(const Cloud& cloud, int threads) {
+  Cloud::Ptr out = cloud.makeShared();
+  pcl::NormalEstimationOMP<Point, Point> ne;
+  ne.setInputCloud(out);
+  ne.setKSearch(15);
+  ne.setNumberOfThreads(unsigned(threads));
+  ne.compute(*out);
+  return out;
+}
+
+Cloud::Ptr pclVoxel(const Cloud& cloud, double leaf) {
+  Cloud::Ptr out(new Cloud);
+  pcl::VoxelGrid<Point> grid;
+  grid.setInputCloud(cloud.makeShared());
+  grid.setLeafSize(float(leaf), float(leaf), float(leaf));
+  grid.filter(*out);
+  return out;
+}
+
+template <typename Icp>
+Eigen::Matrix4d runPcl(Icp& icp, const typename Icp::PointCloudSource::Ptr& source,
+                       const typename Icp::PointCloudTarget::Ptr& target, double max_distance) {
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaxCorrespondenceDistance(max_distance);
+  icp.setMaximumIterations(100);
+  icp.setTransformationEpsilon(1e-10);
+  typename Icp::PointCloudSource aligned;
+  icp.align(aligned);
+  return icp.getFinalTransformation().template cast<double>();
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr xyzOnly(const Cloud& cloud) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const Point& p : cloud) out->push_back({p.x, p.y, p.z});
+  return out;
+}
+
+void bunnySection(const RegistrationParams& params) {
+  const int threads = params.threads;
+  const Pair pair = bunnyPair();
+  const Cloud::Ptr source = withPclNormals(pair.source.cloud, threads), target = withPclNormals(pair.target.cloud, threads);
+  RegistrationResult ours;
+  Eigen::Matrix4d theirs;
+  const auto [t_ours, t_pcl] = fastestAlternating(
+      3, [&] { ours = registerClouds(pair.source, pair.target, params); },
+      [&] {
+        pcl::IterativeClosestPointWithNormals<Point, Point> icp;
+        theirs = runPcl(icp, source, target, 0.01);
+      });
+  std::printf("%s from the identity start, %zu -> %zu points, %d threads\n", pair.name.c_str(), pair.source.size(),
+              pair.target.size(), threads);
+  std::printf("  RnDICP (whole pipeline, %s start)  %.3f s  rotation error %.4f deg  translation error %.3f mm  status %s\n",
+              ours.initialisation.c_str(), t_ours, truth::rotationErrorDegrees(ours.transform, pair.truth),
+              1000 * truth::translationError(ours.transform, pair.truth), statusName(ours.status));
+  std::printf("  PCL ICP with normals (align only)  %.3f s  rotation error %.4f deg  translation error %.3f mm\n", t_pcl,
+              truth::rotationErrorDegrees(theirs, pair.truth), 1000 * truth::translationError(theirs, pair.truth));
+  std::printf("  time ratio ours/PCL %.3f\n", t_ours / t_pcl);
+}
+
+struct Method {
+  std::string name;
+  // Registers `source` onto `target` from the identity; returns source -> target.
+  std::function<Eigen::Matrix4d(const CloudData& source, const CloudData& target)> run;
+};
+
+std::vector<Method> basinMethods(const RegistrationParams& base, double pcl_leaf, double pcl_max_distance) {
+  const int threads = base.threads;
+  auto ours = [base](InitialisationKind init) {
+    return [base, init](const CloudData& s, const CloudData& t) {
+      RegistrationParams p = base;
+      p.initialisation = init;
+      return registerClouds(s, t, p).transform;
+    };
+  };
+  auto pcl_input = [=](const CloudData& c) { return withPclNormals(*pclVoxel(c.cloud, pcl_leaf), threads); };
+  return {
+      {"RnDICP with initialisation", ours(InitialisationKind::Auto)},
+      {"RnDICP from identity", ours(InitialisationKind::None)},
+      {"PCL ICP", [=](const CloudData& s, const CloudData& t) {
+         pcl::IterativeClosestPoint<Point, Point> icp;
+         return runPcl(icp, pcl_input(s), pcl_input(t), pcl_max_distance);
+       }},
+      {"PCL ICP with normals", [=](const CloudData& s, const CloudData& t) {
+         pcl::IterativeClosestPointWithNormals<Point, Point> icp;
+         return runPcl(icp, pcl_input(s), pcl_input(t), pcl_max_distance);
+       }},
+      {"PCL GICP", [=](const CloudData& s, const CloudData& t) {
+         pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+         return runPcl(icp, xyzOnly(*pclVoxel(s.cloud, pcl_leaf)), xyzOnly(*pclVoxel(t.cloud, pcl_leaf)), pcl_max_distance);
+       }},
+  };
+}
+
+// `aligned`: the source already in the target frame. Each start moves it by a random motion M
+// about its centroid, so the truth from the moved source is M^-1. PCL's variants get the clouds
+// reduced to twice the voxel RnDICP chooses (at RnDICP's own voxel a 100-start run of the three
+// PCL variants takes hours; the coarser input still resolves the 1 degree / 5 mm criterion) and
+// `pcl_max_distance`.
+void basinOf(const std::string& name, const CloudData& aligned, const CloudData& target, int starts,
+             const RegistrationParams& base, double pcl_max_distance, bool ours_only) {
+  const double voxel = chooseVoxel(target, base);
+  std::vector<Method> methods = basinMethods(base, 2 * voxel, pcl_max_distance);
+  if (ours_only) methods.resize(2);
+  std::printf("%s: %d starts per level, success = rotation < 1 deg and translation < 5 mm\n"
+              "  (RnDICP's voxel %.4f m; PCL: voxel %.4f m, max correspondence distance %.3f m, 100 iterations)\n",
+              name.c_str(), starts, voxel, 2 * voxel, pcl_max_distance);
+  std::printf("  %-28s %8s %8s %8s %10s\n", "method", "30 deg", "60 deg", "90 deg", "s/trial");
+  for (const Method& m : methods) {
+    std::printf("  %-28s", m.name.c_str());
+    double seconds = 0;
+    for (double level : {30.0, 60.0, 90.0}) {
+      int successes = 0;
+      for (int i = 0; i < starts; ++i) {
+        Random random(1000 + std::uint64_t(level), std::uint64_t(i));
+        const Eigen::Matrix4d motion = aboutCentroid(truth::randomMotion(random, level, 0.10), aligned.cloud);
+        CloudData moved = aligned;
+        moved.cloud = truth::transformed(aligned.cloud, motion);
+        Eigen::Matrix4d estimate;
+        seconds += bench::secondsOf([&] { estimate = m.run(moved, target); });
+        const Eigen::Matrix4d truth_t = motion.inverse();
+        successes += truth::rotationErrorDegrees(estimate, truth_t) < 1.0 && truth::translationError(estimate, truth_t) < 0.005;
+      }
+      std::printf(" %7.0f%%", 100.0 * successes / starts);
+      std::fflush(stdout);
+    }
+    std::printf(" %10.3f\n", seconds / (3.0 * starts));
+  }
+}
+
+CloudData cropped(const CloudData& data, int axis, double from, double to) {
+  CloudData out = fromCloud(truth::cropAlong(data.cloud, axis, from, to));
+  out.fields = data.fields;  // keeps the colour
+  return out;
+}
+
+void basinSection(int starts, const RegistrationParams& base, bool ours_only) {
+  const Pair bunny = bunnyPair();
+  CloudData aligned = bunny.source;
+  aligned.cloud = truth::transformed(bunny.source.cloud, bunny.truth);
+  basinOf(bunny.name, aligned, bunny.target, starts, base, 0.02, ours_only);
+  const CloudData fragment = readCloud(kData + "/real/open3d/fragment.pcd");
+  basinOf("fragment.pcd crops x 0-0.8 -> 0.2-1.0", cropped(fragment, 0, 0.0, 0.8), cropped(fragment, 0, 0.2, 1.0), starts,
+          base, 0.10, ours_only);
+}
+
+// The largest plane of `data` (WRANSAC, 5 mm band), its points projected onto it with their
+// colour: a flat textured surface, where geometry cannot fix the in-plane motion.
+CloudData flattenedDominantPlane(const CloudData& data, Eigen::Vector3d& normal) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Point& p : data.cloud) points.push_back(p.getVector3fMap().cast<double>());
+  const std::vector<double> weights(points.size(), 1.0);
+  WeightedRansacParams params;
+  params.inlier_distance = 0.005;
+  params.max_iterations = 500;
+  Random random(7, 0);
+  const WeightedPlaneFit fit = fitPlaneWeightedRansac(points.data(), weights.data(), points.size(), params, random);
+  normal = fit.normal;
+  CloudData plane = selectPoints(data, fit.inliers);
+  for (Point& p : plane.cloud) {
+    const Eigen::Vector3d q = p.getVector3fMap().cast<double>();
+    p.getVector3fMap() = (q - normal * normal.dot(q - fit.centroid)).cast<float>();
+    p.getNormalVector3fMap() = normal.cast<float>();
+  }
+  return plane;
+}
+
+void colourSection(int starts, const RegistrationParams& base) {
+  const CloudData fragment = readCloud(kData + "/real/open3d/frag_115.ply");
+  Eigen::Vector3d normal;
+  const CloudData plane = flattenedDominantPlane(fragment, normal);
+  // Crop along the plane's longer in-plane extent: pick the axis least aligned with the normal.
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (std::abs(normal[a]) < std::abs(normal[axis])) axis = a;
+  CloudData source = plane, target = plane;
+  source.cloud = truth::cropAlong(plane.cloud, axis, 0.0, 0.8);
+  target.cloud = truth::cropAlong(plane.cloud, axis, 0.2, 1.0);
+  std::printf("frag_115.ply dominant plane flattened (%zu points, normal %.2f %.2f %.2f), crops 0-0.8 / 0.2-1.0 along axis %d;\n"
+              "  in-plane starts: rotation about the normal up to 5 deg, in-plane offset up to 5 cm; %d starts\n",
+              plane.size(), normal.x(), normal.y(), normal.z(), axis, starts);
+  for (EstimatorKind estimator : {EstimatorKind::Svd, EstimatorKind::PointToPlane})
+    for (CorrespondenceKind kind : {CorrespondenceKind::Feature, CorrespondenceKind::Point}) {
+      int successes = 0;
+      for (int i = 0; i < starts; ++i) {
+        Random random(77, std::uint64_t(i));
+        const double angle = (2 * random.uniform() - 1) * 5 * M_PI / 180;
+        const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
+        const double r = random.uniform() * 0.05, phi = 2 * M_PI * random.uniform();
+        Eigen::Matrix4d motion = Eigen::Matrix4d::Identity();
+        motion.topLeftCorner<3, 3>() = Eigen::AngleAxisd(angle, normal).toRotationMatrix();
+        motion.topRightCorner<3, 1>() = r * (std::cos(phi) * u + std::sin(phi) * v);
+        motion = aboutCentroid(motion, source.cloud);
+        CloudData moved = source;
+        moved.cloud = truth::transformed(source.cloud, motion);
+        RegistrationParams p = base;
+        p.correspondence = kind;
+        p.estimator = estimator;
+        p.initialisation = InitialisationKind::None;
+        const RegistrationResult result = registerClouds(moved, target, p);
+        const Eigen::Matrix4d truth_t = motion.inverse();
+        successes += truth::rotationErrorDegrees(result.transform, truth_t) < 1.0 &&
+                     truth::translationError(result.transform, truth_t) < 0.005;
+      }
+      std::printf("  %-34s %-15s success %3.0f%%\n",
+                  kind == CorrespondenceKind::Feature ? "nD (xyz + CIELAB colour + normal)" : "3D (xyz only)",
+                  estimator == EstimatorKind::Svd ? "svd" : "point-to-plane", 100.0 * successes / starts);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string section = "all";
+  int starts = 100;
+  bool ours_only = false;
+  RegistrationParams base;
+  base.threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--section")) section = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--starts")) starts = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--threads")) base.threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--ours-only")) ours_only = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--color-weight")) base.color_weight_in_voxels = std::atof(argv[i + 1]);
+  }
+  if (section == "all" || section == "bunny") bunnySection(base);
+  if (section == "all" || section == "colour") colourSection(starts, base);
+  if (section == "all" || section == "basin") basinSection(starts, base, ours_only);
+  return 0;
+}

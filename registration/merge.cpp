@@ -1,0 +1,171 @@
+#include "registration/merge.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/cloud_io.h"
+#include "core/pose_json.h"
+#include "core/progress.h"
+#include "core/voxel_reduction.h"
+
+namespace kitchenmap {
+namespace fs = std::filesystem;
+namespace {
+
+struct Attempt {
+  RegistrationResult result;
+  std::size_t neighbour = 0;
+};
+
+// The start of registering scan i onto scan j: the sensor poses when both are known, else the
+// current estimate when scan i already has one, else none (the registration searches).
+std::optional<Eigen::Matrix4d> startFor(const Session& session, std::size_t i, std::size_t j,
+                                        const std::vector<Eigen::Isometry3d>& poses,
+                                        const std::optional<Eigen::Isometry3d>& estimate_i) {
+  const auto& pi = session.scans[i].sensor_pose;
+  const auto& pj = session.scans[j].sensor_pose;
+  if (pi && pj) return (pj->inverse() * *pi).matrix();
+  if (estimate_i) return (poses[j].inverse() * *estimate_i).matrix();
+  return std::nullopt;
+}
+
+// Registers scan i against its earlier neighbours; returns its edges and best attempt.
+std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size_t i,
+                                               const std::vector<PreparedCloudPtr>& prepared,
+                                               const std::vector<MergedScan>& merged,
+                                               const std::vector<Eigen::Isometry3d>& poses, const MergeParams& params,
+                                               std::optional<Eigen::Isometry3d>& estimate_i) {
+  std::vector<Attempt> attempts;
+  const std::size_t first = i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
+  for (std::size_t j = i; j-- > first;) {
+    if (merged[j].status != RegistrationStatus::Ok) continue;
+    const auto start = startFor(session, i, j, poses, estimate_i);
+    // Once scan i is placed, a neighbour that it barely overlaps is not worth a registration.
+    if (estimate_i && overlapAt(*prepared[i], *prepared[j], *start, params.registration) < params.min_start_overlap) continue;
+    const RegistrationResult r = registerPrepared(*prepared[i], *prepared[j], params.registration, start);
+    attempts.push_back({r, j});
+    if (r.status == RegistrationStatus::Ok && !estimate_i) estimate_i = poses[j] * Eigen::Isometry3d(r.transform);
+  }
+  return attempts;
+}
+
+// Once scan i is placed, the earlier scans beyond its neighbours that it overlaps most (a loop
+// back to where the path began), at most `loop_closures` of them, registered from the estimate.
+std::vector<Attempt> closeLoops(std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
+                                const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
+                                const MergeParams& params, const Eigen::Isometry3d& estimate_i) {
+  const std::size_t end = i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
+  std::vector<std::pair<double, std::size_t>> candidates;
+  for (std::size_t j = 0; j < end; ++j) {
+    if (merged[j].status != RegistrationStatus::Ok) continue;
+    const double overlap = overlapAt(*prepared[i], *prepared[j], (poses[j].inverse() * estimate_i).matrix(), params.registration);
+    if (overlap >= params.min_start_overlap) candidates.push_back({overlap, j});
+  }
+  std::sort(candidates.begin(), candidates.end(), std::greater<>());
+  if (candidates.size() > std::size_t(params.loop_closures)) candidates.resize(std::size_t(params.loop_closures));
+  std::vector<Attempt> attempts;
+  for (const auto& [overlap, j] : candidates)
+    attempts.push_back({registerPrepared(*prepared[i], *prepared[j], params.registration,
+                                         (poses[j].inverse() * estimate_i).matrix()), j});
+  return attempts;
+}
+
+CloudData fuse(const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& scans, double voxel,
+               bool color) {
+  Cloud all;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (scans[i].status != RegistrationStatus::Ok) continue;
+    const Eigen::Matrix3f r = scans[i].pose.linear().cast<float>();
+    const Eigen::Vector3f t = scans[i].pose.translation().cast<float>();
+    for (Point p : reducedPoints(*prepared[i])) {
+      p.getVector3fMap() = r * p.getVector3fMap() + t;
+      p.getNormalVector3fMap() = r * p.getNormalVector3fMap();
+      all.push_back(p);
+    }
+  }
+  CloudData data = fromCloud(all);
+  data.fields.color = color;
+  data.fields.normals = true;
+  data.fields.curvature = true;
+  return reduceToVoxelCentroids(data, VoxelParams{voxel});
+}
+
+}  // namespace
+
+MergeResult mergeSession(const Session& session, const MergeParams& params) {
+  MergeResult result;
+  const std::size_t n = session.scans.size();
+  if (n == 0) return result;
+  std::vector<PreparedCloudPtr> prepared(n);
+  std::vector<Eigen::Isometry3d> poses(n, Eigen::Isometry3d::Identity());
+  std::vector<PoseGraphEdge> edges;
+  std::vector<PosePrior> priors;
+  bool color = true;
+  Progress progress("merge", n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scan scan = loadScan(session.scans[i]);
+    if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
+    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
+    color = color && scan.data.fields.color;
+    const auto& sensor_pose = session.scans[i].sensor_pose;
+    if (sensor_pose) priors.push_back({i, *sensor_pose, params.prior_weight});
+    MergedScan m;
+    m.entry = session.scans[i];
+    if (i == 0) {
+      m.status = RegistrationStatus::Ok;
+      m.fitness = 1;
+      poses[0] = sensor_pose ? *sensor_pose : Eigen::Isometry3d::Identity();
+    } else {
+      std::optional<Eigen::Isometry3d> estimate;
+      std::vector<Attempt> attempts = registerAgainstNeighbours(session, i, prepared, result.scans, poses, params, estimate);
+      if (estimate) {
+        const std::vector<Attempt> loops = closeLoops(i, prepared, result.scans, poses, params, *estimate);
+        attempts.insert(attempts.end(), loops.begin(), loops.end());
+      }
+      const Attempt* best = nullptr;
+      for (const Attempt& a : attempts) {
+        if (a.result.status == RegistrationStatus::Ok)
+          edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.fitness});
+        if (!best || (a.result.status == RegistrationStatus::Ok) > (best->result.status == RegistrationStatus::Ok) ||
+            ((a.result.status == RegistrationStatus::Ok) == (best->result.status == RegistrationStatus::Ok) &&
+             a.result.fitness > best->result.fitness))
+          best = &a;
+      }
+      if (best) {
+        m.status = estimate ? RegistrationStatus::Ok : best->result.status;
+        m.fitness = best->result.fitness;
+        m.rmse = best->result.rmse;
+      }
+      poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
+    }
+    result.scans.push_back(m);
+    progress.advance();
+  }
+  PoseGraphParams graph = params.pose_graph;
+  poses = optimisePoseGraph(poses, edges, priors, graph);
+  for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
+  result.edges = edges.size();
+  result.world_frame = !priors.empty();
+  const double model_voxel = params.model_voxel > 0 ? params.model_voxel : result.voxel;
+  result.model = fuse(prepared, result.scans, model_voxel, color);
+  return result;
+}
+
+void writeMerge(const std::string& out_dir, const MergeResult& result) {
+  ensureDirectory(out_dir);
+  writeCloud((fs::path(out_dir) / "model.pcd").string(), result.model);
+  nlohmann::json scans = nlohmann::json::array();
+  for (const MergedScan& s : result.scans)
+    scans.push_back({{"file", s.entry.file}, {"pose", poseToJson(s.pose)}, {"status", statusName(s.status)},
+                     {"fitness", s.fitness}, {"rmse", s.rmse}});
+  const nlohmann::json poses = {{"format", "kitchenmap-poses/1"},
+                                {"frame", result.world_frame ? "world" : "scan_0"},
+                                {"scans", scans}};
+  writeFileAtomically((fs::path(out_dir) / "poses.json").string(), [&](std::ostream& out) { out << poses.dump(2) << '\n'; });
+}
+
+}  // namespace kitchenmap

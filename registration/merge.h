@@ -1,0 +1,48 @@
+#pragma once
+// Multi-view registration of a session (formats.md section 1) into one model: every scan is
+// registered against up to `neighbours` scans before it (with the sensor poses as starts where
+// known) and against up to `loop_closures` earlier scans it overlaps once placed; the poses are
+// refined jointly by a pose graph, and the scans whose registration succeeded are fused into one
+// cloud. Registrations per scan are bounded, so the cost grows linearly with the scans.
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/session.h"
+#include "registration/pose_graph.h"
+#include "registration/registration.h"
+
+namespace kitchenmap {
+
+struct MergeParams {
+  RegistrationParams registration;
+  int neighbours = 3;           // scans before each one it is registered against
+  int loop_closures = 2;        // earlier scans beyond the neighbours it is also registered against
+  double min_start_overlap = 0.1;  // once a scan is placed, skip scans it overlaps less
+  double model_voxel = 0;       // metres, the fused model's voxel; 0: the registration voxel
+  double prior_weight = 0.01;   // weight of a known sensor pose against a registration edge (1)
+  PoseGraphParams pose_graph;
+};
+
+struct MergedScan {
+  ScanEntry entry;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // scan frame -> model frame
+  RegistrationStatus status = RegistrationStatus::Failed;  // ok: part of the model
+  double fitness = 0, rmse = 0;  // of its best registration against a neighbour (1, 0 for the reference)
+};
+
+struct MergeResult {
+  CloudData model;                // xyz, colour where every merged scan has it, normals, curvature
+  std::vector<MergedScan> scans;  // in session order
+  std::size_t edges = 0;          // registrations in the pose graph
+  double voxel = 0;               // the registration voxel
+  bool world_frame = false;       // true: poses in the sensor poses' world frame; false: scan 0's frame
+};
+
+MergeResult mergeSession(const Session& session, const MergeParams& params);
+
+// OUT_DIR/model.pcd and OUT_DIR/poses.json (formats.md section 2), each written atomically.
+void writeMerge(const std::string& out_dir, const MergeResult& result);
+
+}  // namespace kitchenmap

@@ -1,0 +1,108 @@
+#include "registration/pose_graph.h"
+
+#include <ceres/ceres.h>
+
+namespace kitchenmap {
+namespace {
+
+struct PoseBlock {
+  double q[4];  // x y z w, Eigen's storage order
+  double t[3];
+};
+
+// The 6-vector of a relative pose error: translation scaled to radians, and twice the
+// quaternion's vector part (the small rotation angle times its axis).
+template <typename T>
+void poseError(const Eigen::Quaternion<T>& q, const Eigen::Matrix<T, 3, 1>& t, double metres_per_radian, T* residual) {
+  for (int k = 0; k < 3; ++k) residual[k] = t[k] / T(metres_per_radian);
+  const T sign = q.w() < T(0) ? T(-1) : T(1);
+  for (int k = 0; k < 3; ++k) residual[3 + k] = T(2) * sign * q.vec()[k];
+}
+
+struct EdgeResidual {
+  EdgeResidual(const Eigen::Isometry3d& relative, double weight, double scale)
+      : q_measured(relative.linear()), t_measured(relative.translation()), sqrt_weight(std::sqrt(weight)), scale(scale) {}
+
+  template <typename T>
+  bool operator()(const T* q_from, const T* t_from, const T* q_to, const T* t_to, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> qf(q_from), qt(q_to);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> tf(t_from), tt(t_to);
+    // Estimated relative (from -> to) = pose_to^-1 * pose_from; error = measured^-1 * estimated.
+    const Eigen::Quaternion<T> q_est = qt.conjugate() * qf;
+    const Eigen::Matrix<T, 3, 1> t_est = qt.conjugate() * (tf - tt);
+    const Eigen::Quaternion<T> q_inv = q_measured.conjugate().cast<T>();
+    const Eigen::Quaternion<T> q_err = q_inv * q_est;
+    const Eigen::Matrix<T, 3, 1> t_err = q_inv * (t_est - t_measured.cast<T>());
+    poseError(q_err, t_err, scale, residual);
+    for (int k = 0; k < 6; ++k) residual[k] *= T(sqrt_weight);
+    return true;
+  }
+
+  Eigen::Quaterniond q_measured;
+  Eigen::Vector3d t_measured;
+  double sqrt_weight, scale;
+};
+
+struct PriorResidual {
+  PriorResidual(const Eigen::Isometry3d& pose, double weight, double scale)
+      : q_prior(pose.linear()), t_prior(pose.translation()), sqrt_weight(std::sqrt(weight)), scale(scale) {}
+
+  template <typename T>
+  bool operator()(const T* q, const T* t, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> qe(q);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> te(t);
+    const Eigen::Quaternion<T> q_inv = q_prior.conjugate().cast<T>();
+    poseError(Eigen::Quaternion<T>(q_inv * qe), Eigen::Matrix<T, 3, 1>(q_inv * (te - t_prior.cast<T>())), scale, residual);
+    for (int k = 0; k < 6; ++k) residual[k] *= T(sqrt_weight);
+    return true;
+  }
+
+  Eigen::Quaterniond q_prior;
+  Eigen::Vector3d t_prior;
+  double sqrt_weight, scale;
+};
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
+                                                 const std::vector<PoseGraphEdge>& edges,
+                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params) {
+  if (initial.empty() || (edges.empty() && priors.empty())) return initial;
+  std::vector<PoseBlock> blocks(initial.size());
+  for (std::size_t i = 0; i < initial.size(); ++i) {
+    const Eigen::Quaterniond q(initial[i].linear());
+    blocks[i] = {{q.x(), q.y(), q.z(), q.w()}, {initial[i].translation().x(), initial[i].translation().y(), initial[i].translation().z()}};
+  }
+  ceres::Problem problem;
+  for (const PoseGraphEdge& e : edges) {
+    auto* cost = new ceres::AutoDiffCostFunction<EdgeResidual, 6, 4, 3, 4, 3>(
+        new EdgeResidual(e.relative, e.weight, params.metres_per_radian));
+    problem.AddResidualBlock(cost, nullptr, blocks[e.from].q, blocks[e.from].t, blocks[e.to].q, blocks[e.to].t);
+  }
+  for (const PosePrior& p : priors) {
+    auto* cost = new ceres::AutoDiffCostFunction<PriorResidual, 6, 4, 3>(new PriorResidual(p.pose, p.weight, params.metres_per_radian));
+    problem.AddResidualBlock(cost, nullptr, blocks[p.scan].q, blocks[p.scan].t);
+  }
+  for (PoseBlock& b : blocks)
+    if (problem.HasParameterBlock(b.q)) problem.SetManifold(b.q, new ceres::EigenQuaternionManifold);
+  if (priors.empty() && problem.HasParameterBlock(blocks[0].q)) {
+    problem.SetParameterBlockConstant(blocks[0].q);
+    problem.SetParameterBlockConstant(blocks[0].t);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = params.max_iterations;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  std::vector<Eigen::Isometry3d> poses = initial;
+  if (!summary.IsSolutionUsable()) return poses;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    poses[i] = Eigen::Isometry3d::Identity();
+    poses[i].linear() = Eigen::Quaterniond(blocks[i].q[3], blocks[i].q[0], blocks[i].q[1], blocks[i].q[2]).normalized().toRotationMatrix();
+    poses[i].translation() = Eigen::Vector3d(blocks[i].t[0], blocks[i].t[1], blocks[i].t[2]);
+  }
+  return poses;
+}
+
+}  // namespace kitchenmap

@@ -1,0 +1,35 @@
+#pragma once
+// Joint refinement of scan poses (multi-view registration): a pose graph whose edges are the
+// pairwise registrations between overlapping scans, solved with Ceres, so that the small error
+// of each pair does not accumulate along the sequence.
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace kitchenmap {
+
+struct PoseGraphEdge {
+  std::size_t from = 0, to = 0;  // scan indices
+  Eigen::Isometry3d relative = Eigen::Isometry3d::Identity();  // scan `from` frame -> scan `to` frame
+  double weight = 1;             // confidence, e.g. the registration's fitness
+};
+
+struct PosePrior {
+  std::size_t scan = 0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // scan frame -> world, e.g. a sensor pose
+  double weight = 1;
+};
+
+struct PoseGraphParams {
+  double metres_per_radian = 1.0;  // weighs translation against rotation error (the scene's scale)
+  int max_iterations = 50;
+};
+
+// The poses (scan frame -> world) that best agree with the edges and the priors, from `initial`.
+// Without priors the first pose stays fixed (the gauge). Poses no edge or prior touches stay.
+std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
+                                                 const std::vector<PoseGraphEdge>& edges,
+                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params);
+
+}  // namespace kitchenmap

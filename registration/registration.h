@@ -1,0 +1,107 @@
+#pragma once
+// Pairwise registration as the paper's steps 1-6: outlier removal, initial guess (given, or PCA,
+// or feature-based global alignment), normals and curvature, model reduction by voxel clusters,
+// selection of the source's feature points plus an even subset, then RnDICP. Every policy is
+// chosen by name in RegistrationParams.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "core/cloud.h"
+#include "core/outlier_removal.h"
+#include "registration/global_alignment.h"
+#include "registration/icp.h"
+
+namespace kitchenmap {
+
+enum class RegistrationStatus { Ok, LowOverlap, NotConverged, Failed };
+// "ok", "low_overlap", "not_converged", "failed" (formats.md section 3).
+const char* statusName(RegistrationStatus status);
+
+enum class CorrespondenceKind { Point, Feature };                 // "3d", "nd"
+enum class RejectionKind { None, Distance, Statistical };         // "none", "distance", "statistical"
+enum class EstimatorKind { Svd, PointToPlane, RobustPointToPlane };  // "svd", "point-to-plane", "robust"
+enum class InitialisationKind { Auto, Pca, Global, None };        // "auto", "pca", "global", "none"
+
+struct RegistrationParams {
+  // Step 1.
+  bool remove_outliers = true;
+  OutlierRemovalParams outliers{30, 2.0, 0};
+  // Step 4: the model (and the source) reduced to voxel centroids. The voxel is the resolution
+  // every other distance is measured in.
+  double voxel = 0;                    // metres; 0: from the target's point spacing, see below
+  double voxel_in_spacing = 1.5;       // auto voxel: this many median point spacings ...
+  std::size_t max_model_points = 20000;  // ... or larger, so that the model has about this many
+  // Step 3.
+  int normal_neighbours = 15;
+  // Step 5: feature points (curvature above mu + d_F sigma) plus an even subset.
+  double feature_stddev = 1.0;         // d_F
+  std::size_t data_points = 3000;      // about this many source points drive the iteration
+  double max_feature_share = 0.5;      // at most this share of them are feature points
+  // Step 6: the policies and their parameters.
+  CorrespondenceKind correspondence = CorrespondenceKind::Feature;
+  double color_weight_in_voxels = 2.0;     // per CIELAB unit (~ a just-noticeable difference), when both have colour
+  double normal_weight_in_voxels = 1.0;    // per unit of normal difference
+  double curvature_weight_in_voxels = 3.0; // per unit of curvature
+  RejectionKind rejection = RejectionKind::Statistical;
+  double max_distance_in_voxels = 5;       // the distance rejector's limit
+  EstimatorKind estimator = EstimatorKind::PointToPlane;
+  RobustLoss loss = RobustLoss::Huber;
+  double loss_scale_in_voxels = 1;
+  int max_iterations = 100;
+  double rotation_epsilon = 1e-5;              // radians: converged once a step rotates less ...
+  double translation_epsilon_in_voxels = 1e-3; // ... and moves less (or the transforms cycle)
+  // Step 2 when no initial transform is given.
+  InitialisationKind initialisation = InitialisationKind::Auto;
+  double global_below_overlap = 0.5;   // auto: global alignment when the best coarse guess overlaps less
+  std::size_t global_points = 2500;    // the clouds are reduced to about this many for descriptors
+  GlobalAlignmentParams global;
+  // The result's figures and status.
+  double inlier_distance_in_voxels = 2;  // fitness: share of source points with a model point this close
+  double min_fitness = 0.3;              // below: status low_overlap
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+struct RegistrationResult {
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();  // source -> target
+  RegistrationStatus status = RegistrationStatus::Failed;
+  double fitness = 0;      // share of (reduced) source points with a target point within inlier_distance
+  double rmse = 0;         // metres, RMS distance of those
+  int iterations = 0;
+  double seconds = 0;
+  double voxel = 0;        // metres, the resolution used
+  double inlier_distance = 0;
+  std::string initialisation;  // which start won: "given", "identity", "pca", "global"
+};
+
+// One cloud after steps 1, 3, 4 and 5, ready to be either side of a registration. Immutable;
+// shared because a session's scans are registered against several neighbours.
+struct PreparedCloud;
+using PreparedCloudPtr = std::shared_ptr<const PreparedCloud>;
+
+// The voxel for registering onto `target` (params.voxel, or the automatic choice).
+double chooseVoxel(const CloudData& target, const RegistrationParams& params);
+// `viewpoint`: the sensor origin in the cloud's frame, for orienting normals.
+PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const RegistrationParams& params,
+                              const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
+// The reduced cloud with normals (what the model is made of).
+const Cloud& reducedPoints(const PreparedCloud& prepared);
+
+// The share of the source's reduced points that, moved by `source_to_target`, have a target
+// point within the inlier distance: a cheap test of whether registering is worth it.
+double overlapAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target,
+                 const RegistrationParams& params);
+
+RegistrationResult registerPrepared(const PreparedCloud& source, const PreparedCloud& target,
+                                    const RegistrationParams& params,
+                                    const std::optional<Eigen::Matrix4d>& initial = std::nullopt);
+
+// Steps 1-6 on two clouds as read.
+RegistrationResult registerClouds(const CloudData& source, const CloudData& target, const RegistrationParams& params,
+                                  const std::optional<Eigen::Matrix4d>& initial = std::nullopt);
+
+}  // namespace kitchenmap

@@ -1,0 +1,32 @@
+#pragma once
+// Correspondence rejection, the second policy of an ICP iteration: drops matches that are
+// unlikely to be true before the transform is estimated from them.
+#include <memory>
+
+#include "registration/correspondence.h"
+
+namespace kitchenmap {
+
+class CorrespondenceRejector {
+ public:
+  virtual ~CorrespondenceRejector() = default;
+  // Forgets what earlier iterations taught (a new registration starts).
+  virtual void reset() {}
+  virtual void reject(Correspondences& correspondences) = 0;
+  // The largest distance the last call kept (metres; infinity when it keeps everything).
+  virtual double maxDistance() const = 0;
+};
+
+// Keeps everything.
+std::unique_ptr<CorrespondenceRejector> makeNoRejection();
+
+// Keeps matches closer than `max_distance` metres.
+std::unique_ptr<CorrespondenceRejector> makeDistanceRejection(double max_distance);
+
+// Zhang's adaptive threshold ("Iterative point matching for registration of free-form curves and
+// surfaces", IJCV 1994): D_max starts at 20 * `resolution` (the mean match distance of a good
+// registration) and follows the mean mu and deviation sigma of the kept distances: mu + 3 sigma
+// while mu < D (registered), mu + 2 sigma below 3 D, mu + sigma below 6 D, else the median.
+std::unique_ptr<CorrespondenceRejector> makeStatisticalRejection(double resolution);
+
+}  // namespace kitchenmap
