@@ -35,6 +35,6 @@ target_link_libraries(test_apps PRIVATE kitchenmap_test_support GTest::gtest_mai
 add_dependencies(test_apps kitchenmap)
 gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)
 
-add_executable(test_registration registration/test_registration.cpp)
+add_executable(test_registration registration/test_merge.cpp registration/test_registration.cpp)
 target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenmap_ground_truth kitchenmap_registration GTest::gtest_main)
 gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)

@@ -140,6 +140,23 @@ TEST(Cli, RegisterWithoutOverlapIsExitThreeAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(d.file("t.txt")));
 }
 
+TEST(Cli, MergeASessionWithoutManifest) {
+  test::ScratchDir d;
+  std::filesystem::create_directories(d.file("session"));
+  for (const char* scan : {"bun000.ply", "bun045.ply"})
+    std::filesystem::copy_file(test::sharedData(std::string("registration/bunny/") + scan), d.file(std::string("session/") + scan));
+  const Outcome o = run("merge --quiet --json " + d.file("session") + " -o " + d.file("out"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["merged"], 2);
+  const auto poses = nlohmann::json::parse(test::readText(d.file("out/poses.json")));
+  EXPECT_EQ(poses["scans"][1]["file"], "bun045.ply");
+  EXPECT_EQ(poses["scans"][1]["status"], "ok");
+  EXPECT_GT(readCloud(d.file("out/model.pcd")).size(), 1000u);
+  const Outcome missing = run("merge " + d.file("nothing") + " -o " + d.file("out2"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(lines(missing.err), 1) << missing.err;
+}
+
 TEST(Cli, AcquireTheDemoSession) {
   test::ScratchDir d;
   const Outcome o = run("acquire -q -o " + d.file("out"));

@@ -1,0 +1,131 @@
+// Multi-view registration: the pose graph on exact chains, and whole sessions cut from a real
+// fragment with known poses.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/cloud_io.h"
+#include "registration/merge.h"
+#include "tests/support/ground_truth.h"
+#include "tests/support/test_support.h"
+
+namespace kitchenmap {
+namespace {
+
+Eigen::Isometry3d pose(double degrees, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.linear() = Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+  p.translation() = t;
+  return p;
+}
+
+std::vector<Eigen::Isometry3d> chain() {
+  return {Eigen::Isometry3d::Identity(), pose(20, {0, 0, 1}, {1, 0, 0}), pose(40, {0, 0.2, 1}, {2, 0.5, 0}),
+          pose(60, {0.1, 0, 1}, {2.5, 1.5, 0.1})};
+}
+
+TEST(PoseGraph, ExactEdgesPullAPerturbedPoseBack) {
+  const std::vector<Eigen::Isometry3d> truth = chain();
+  std::vector<PoseGraphEdge> edges;
+  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], 1.0});
+  edges.push_back({3, 1, truth[1].inverse() * truth[3], 1.0});
+  std::vector<Eigen::Isometry3d> initial = truth;
+  initial[2] = pose(5, {1, 0, 0}, {0.1, -0.1, 0.05}) * truth[2];
+  const auto solved = optimisePoseGraph(initial, edges, {}, PoseGraphParams{});
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_LT(truth::rotationErrorDegrees(solved[i].matrix(), truth[i].matrix()), 1e-4) << i;
+    EXPECT_LT(truth::translationError(solved[i].matrix(), truth[i].matrix()), 1e-5) << i;
+  }
+}
+
+TEST(PoseGraph, ALoopSpreadsTheErrorOfOneBadEdge) {
+  const std::vector<Eigen::Isometry3d> truth = chain();
+  std::vector<PoseGraphEdge> edges;
+  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], 1.0});
+  edges.push_back({3, 0, truth[3], 1.0});
+  edges[1].relative = pose(2, {0, 0, 1}, {0.02, 0, 0}) * edges[1].relative;  // one wrong edge
+  // Chaining the edges puts the last pose off by the wrong edge's full error; the graph spreads it.
+  std::vector<Eigen::Isometry3d> chained(truth.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t i = 1; i < truth.size(); ++i) chained[i] = chained[i - 1] * edges[i - 1].relative;
+  const auto solved = optimisePoseGraph(chained, edges, {}, PoseGraphParams{});
+  EXPECT_LT(truth::rotationErrorDegrees(solved[3].matrix(), truth[3].matrix()),
+            0.5 * truth::rotationErrorDegrees(chained[3].matrix(), truth[3].matrix()));
+}
+
+TEST(PoseGraph, PriorsAloneAreKept) {
+  const std::vector<Eigen::Isometry3d> truth = chain();
+  std::vector<PosePrior> priors;
+  for (std::size_t i = 0; i < truth.size(); ++i) priors.push_back({i, truth[i], 1.0});
+  const std::vector<Eigen::Isometry3d> start(truth.size(), Eigen::Isometry3d::Identity());
+  const auto solved = optimisePoseGraph(start, {}, priors, PoseGraphParams{});
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    EXPECT_LT(truth::translationError(solved[i].matrix(), truth[i].matrix()), 1e-6) << i;
+}
+
+// Three overlapping crops of fragment.pcd, each expressed in its own frame.
+struct CutSession {
+  Session session;
+  std::vector<Eigen::Isometry3d> truth;  // scan frame -> fragment frame
+};
+
+CutSession cutFragment(const std::string& dir, bool with_poses) {
+  const CloudData fragment = readCloud(test::sharedData("real/open3d/fragment.pcd"));
+  CutSession s;
+  s.session.directory = dir;
+  const double ranges[3][2] = {{0.0, 0.5}, {0.25, 0.75}, {0.5, 1.0}};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Isometry3d p = pose(15.0 * k, {0.1, 0.2, 1}, {0.2 * k, -0.1 * k, 0.05 * k});
+    const std::string name = "scan_" + std::to_string(k) + ".pcd";
+    const std::string path = dir + "/" + name;
+    CloudData view = fromCloud(truth::transformed(truth::cropAlong(fragment.cloud, 0, ranges[k][0], ranges[k][1]),
+                                                   p.inverse().matrix()));
+    writeCloud(path, view);
+    ScanEntry e{name, path, std::nullopt, FrontState::Closed};
+    if (with_poses) e.sensor_pose = Eigen::Isometry3d(pose(1, {1, 0, 0}, {0.01, 0, 0})) * p;  // a little off
+    s.session.scans.push_back(e);
+    s.truth.push_back(p);
+  }
+  return s;
+}
+
+void expectPosesRelativeToScanZero(const MergeResult& r, const CutSession& s, double degrees, double metres) {
+  ASSERT_EQ(r.scans.size(), s.truth.size());
+  for (std::size_t i = 0; i < r.scans.size(); ++i) {
+    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
+    const Eigen::Matrix4d est = (r.scans[0].pose.inverse() * r.scans[i].pose).matrix();
+    const Eigen::Matrix4d tru = (s.truth[0].inverse() * s.truth[i]).matrix();
+    EXPECT_LT(truth::rotationErrorDegrees(est, tru), degrees) << i;
+    EXPECT_LT(truth::translationError(est, tru), metres) << i;
+  }
+}
+
+TEST(Merge, RecoversUnknownPosesOfOverlappingCrops) {
+  test::ScratchDir dir;
+  const CutSession s = cutFragment(dir.path(), false);
+  const MergeResult r = mergeSession(s.session, MergeParams{});
+  expectPosesRelativeToScanZero(r, s, 0.5, 0.005);
+  EXPECT_FALSE(r.world_frame);
+  EXPECT_GE(r.edges, 2u);
+}
+
+TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
+  test::ScratchDir dir;
+  const CutSession s = cutFragment(dir.path(), true);
+  const MergeResult r = mergeSession(s.session, MergeParams{});
+  expectPosesRelativeToScanZero(r, s, 0.5, 0.005);
+  EXPECT_TRUE(r.world_frame);
+  writeMerge(dir.file("out"), r);
+  const CloudData model = readCloud(dir.file("out/model.pcd"));
+  EXPECT_EQ(model.size(), r.model.size());
+  EXPECT_TRUE(model.fields.normals);
+  const auto poses = nlohmann::json::parse(test::readText(dir.file("out/poses.json")));
+  EXPECT_EQ(poses["format"], "kitchenmap-poses/1");
+  EXPECT_EQ(poses["frame"], "world");
+  ASSERT_EQ(poses["scans"].size(), 3u);
+  EXPECT_EQ(poses["scans"][1]["status"], "ok");
+  EXPECT_TRUE(poses["scans"][1]["pose"].contains("quaternion_xyzw"));
+}
+
+}  // namespace
+}  // namespace kitchenmap
