@@ -26,6 +26,7 @@ find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(CGAL REQUIRED)
 # FLANN (the nD correspondence search) is header-only here, but its headers use LZ4.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)

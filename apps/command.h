@@ -50,6 +50,8 @@ void addAcquireCommand(CLI::App& app, Run& run);
 void addResampleCommand(CLI::App& app, Run& run);
 void addRegisterCommand(CLI::App& app, Run& run);
 void addMergeCommand(CLI::App& app, Run& run);
+void addSimulateCommand(CLI::App& app, Run& run);
+void addEvaluateCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.
 std::string defaultSessionDirectory();

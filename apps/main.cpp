@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   app::addAcquireCommand(app, run);
   app::addRegisterCommand(app, run);
   app::addMergeCommand(app, run);
+  app::addSimulateCommand(app, run);
+  app::addEvaluateCommand(app, run);
   app::addResampleCommand(app, run);
   try {
     app.parse(argc, argv);

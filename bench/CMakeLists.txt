@@ -3,7 +3,6 @@ add_executable(bench_acquisition bench_acquisition.cpp)
 target_compile_definitions(bench_acquisition PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
 target_link_libraries(bench_acquisition PRIVATE kitchenmap_core pcl_filters pcl_features pcl_kdtree pcl_search OpenMP::OpenMP_CXX)
 
-find_package(CGAL REQUIRED)
 include(CGAL_Eigen3_support)
 add_executable(bench_rmls bench_rmls.cpp)
 target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simulation pcl_surface pcl_search pcl_kdtree

@@ -10,6 +10,7 @@ add_library(kitchenmap_core
   detail/columns.cpp
   detail/kdtree.cpp
   features.cpp
+  json_file.cpp
   knn.cpp
   matrix_io.cpp
   normals.cpp

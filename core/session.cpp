@@ -8,6 +8,7 @@
 
 #include "core/cloud_io.h"
 #include "core/errors.h"
+#include "core/json_file.h"
 #include "core/pose_json.h"
 
 namespace kitchenmap {
@@ -68,15 +69,7 @@ Eigen::Vector4d parseGroundPlane(const nlohmann::json& j, const std::string& whe
 }
 
 Session parseManifest(const std::string& directory, const std::string& manifest_path) {
-  std::ifstream in(manifest_path);
-  if (!in) throw InputError(manifest_path, "cannot open file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path, std::string("not valid JSON (") + e.what() + ")");
-  }
-  if (!j.is_object()) throw InputError(manifest_path, "must hold a JSON object");
+  const nlohmann::json j = readJsonObject(manifest_path);
   if (j.contains("format") && j["format"] != kSessionFormat)
     throw InputError(manifest_path, std::string("unsupported format (expected \"") + kSessionFormat + "\")");
   if (j.contains("units") && j["units"] != "m") throw InputError(manifest_path, "units must be \"m\"");

@@ -1,3 +1,12 @@
-# simulation: surfaces and (later) scenes with known geometry, the ground truth of the benchmarks.
-add_library(kitchenmap_simulation surfaces.cpp)
-target_link_libraries(kitchenmap_simulation PUBLIC kitchenmap_core)
+# simulation: analytic surfaces and procedural kitchens with known geometry, a ray-casting sensor
+# model, simulated sessions with ground truth, and the scorer of maps against it.
+add_library(kitchenmap_simulation
+  evaluate.cpp
+  kitchen.cpp
+  mesh.cpp
+  raycaster.cpp
+  sensor.cpp
+  simulated_session.cpp
+  surfaces.cpp
+)
+target_link_libraries(kitchenmap_simulation PUBLIC kitchenmap_core PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)

@@ -38,3 +38,7 @@ gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)
 add_executable(test_registration registration/test_merge.cpp registration/test_registration.cpp)
 target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenmap_ground_truth kitchenmap_registration GTest::gtest_main)
 gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)
+
+add_executable(test_simulation simulation/test_simulation.cpp)
+target_link_libraries(test_simulation PRIVATE kitchenmap_test_support kitchenmap_simulation GTest::gtest_main)
+gtest_discover_tests(test_simulation DISCOVERY_TIMEOUT 60)

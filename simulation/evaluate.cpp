@@ -1,0 +1,233 @@
+#include "simulation/evaluate.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include <Eigen/Geometry>
+
+#include "core/errors.h"
+#include "core/pose_json.h"
+
+namespace kitchenmap::sim {
+namespace {
+
+using Corners = std::array<Eigen::Vector3d, 4>;
+
+struct FrontRecord {
+  Corners corners;
+  Eigen::Vector3d normal;
+  std::string cls;
+  std::string articulation;  // empty when the map does not say
+};
+
+Eigen::Vector3d vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side) {
+  std::vector<FrontRecord> out;
+  for (const auto& f : list) {
+    const std::string cls = f.value("class", "");
+    if (cls != "cabinet" && cls != "drawer") continue;
+    const nlohmann::json& front = map_side ? f.at("front") : f;
+    FrontRecord r;
+    for (int k = 0; k < 4; ++k) r.corners[k] = vec3(front.at("corners").at(k));
+    r.normal = vec3(front.at("normal")).normalized();
+    r.cls = cls;
+    if (f.contains("articulation") && f["articulation"].is_object()) r.articulation = f["articulation"].value("type", "");
+    out.push_back(r);
+  }
+  return out;
+}
+
+FrontRecord moved(const FrontRecord& f, const Eigen::Isometry3d& t) {
+  FrontRecord m = f;
+  for (auto& c : m.corners) c = t * c;
+  m.normal = t.linear() * f.normal;
+  return m;
+}
+
+// IoU of the map front's rectangle with the true one, in the true front's plane; 0 when they
+// face different ways or lie in different planes.
+double frontIou(const FrontRecord& truth, const FrontRecord& map, const EvaluationParams& p) {
+  if (truth.normal.dot(map.normal) < std::cos(p.max_normal_angle_deg * M_PI / 180)) return 0;
+  const Eigen::Vector3d origin = truth.corners[0];
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& c : map.corners) centre += c / 4;
+  if (std::abs((centre - origin).dot(truth.normal)) > p.max_plane_distance) return 0;
+  const Eigen::Vector3d u = (truth.corners[1] - origin).normalized(), v = (truth.corners[3] - origin).normalized();
+  const double w = (truth.corners[1] - origin).norm(), h = (truth.corners[3] - origin).norm();
+  double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+  for (const auto& c : map.corners) {
+    u0 = std::min(u0, (c - origin).dot(u)), u1 = std::max(u1, (c - origin).dot(u));
+    v0 = std::min(v0, (c - origin).dot(v)), v1 = std::max(v1, (c - origin).dot(v));
+  }
+  const double iw = std::max(0.0, std::min(w, u1) - std::max(0.0, u0)), ih = std::max(0.0, std::min(h, v1) - std::max(0.0, v0));
+  const double inter = iw * ih, uni = w * h + (u1 - u0) * (v1 - v0) - inter;
+  return uni > 0 ? inter / uni : 0;
+}
+
+// Greedy one-to-one matching by falling IoU: pairs (truth index, map index).
+std::vector<std::pair<std::size_t, std::size_t>> matchFronts(const std::vector<FrontRecord>& truth,
+                                                             const std::vector<FrontRecord>& map, const EvaluationParams& p) {
+  std::vector<std::tuple<double, std::size_t, std::size_t>> candidates;
+  for (std::size_t t = 0; t < truth.size(); ++t)
+    for (std::size_t m = 0; m < map.size(); ++m) {
+      const double iou = frontIou(truth[t], map[m], p);
+      if (iou >= p.min_front_iou) candidates.push_back({iou, t, m});
+    }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+  std::vector<char> used_t(truth.size(), 0), used_m(map.size(), 0);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (const auto& [iou, t, m] : candidates) {
+    if (used_t[t] || used_m[m]) continue;
+    used_t[t] = used_m[m] = 1;
+    pairs.push_back({t, m});
+  }
+  return pairs;
+}
+
+Eigen::Isometry3d rigidFromCorners(const Corners& from, const Corners& to) {
+  Eigen::Matrix<double, 3, 4> a, b;
+  for (int k = 0; k < 4; ++k) a.col(k) = from[k], b.col(k) = to[k];
+  return Eigen::Isometry3d(Eigen::umeyama(a, b, false));
+}
+
+std::vector<FrontRecord> movedAll(const std::vector<FrontRecord>& fronts, const Eigen::Isometry3d& t) {
+  std::vector<FrontRecord> out;
+  for (const auto& f : fronts) out.push_back(moved(f, t));
+  return out;
+}
+
+// The map -> world transform that matches the most fronts, tried from every pairing of a map
+// front with a true one (the map's frame is unknown, not its scale).
+Eigen::Isometry3d alignByFronts(const std::vector<FrontRecord>& truth, const std::vector<FrontRecord>& map,
+                                const EvaluationParams& p) {
+  Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
+  std::size_t best_matches = 0;
+  for (const auto& m : map)
+    for (const auto& t : truth) {
+      const Eigen::Isometry3d candidate = rigidFromCorners(m.corners, t.corners);
+      const std::size_t matches = matchFronts(truth, movedAll(map, candidate), p).size();
+      if (matches > best_matches) best_matches = matches, best = candidate;
+    }
+  return best;
+}
+
+double share(std::size_t part, std::size_t whole) { return whole ? double(part) / double(whole) : 0.0; }
+
+Eigen::Vector3d polygonCentroid(const nlohmann::json& polygon) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : polygon) c += vec3(p);
+  return polygon.empty() ? c : c / double(polygon.size());
+}
+
+nlohmann::json scoreTables(const nlohmann::json& truth, const nlohmann::json& furniture, const Eigen::Isometry3d& t,
+                           const EvaluationParams& p) {
+  std::size_t matched = 0;
+  double height_error = 0;
+  for (const auto& g : truth.at("tables")) {
+    const Eigen::Vector3d gc = polygonCentroid(g.at("polygon"));
+    std::optional<double> best;
+    double best_distance = p.max_table_distance;
+    for (const auto& f : furniture) {
+      if (f.value("class", "") != "table" || !f.contains("polygon")) continue;
+      const Eigen::Vector3d mc = t * polygonCentroid(f["polygon"]);
+      const double d = (mc - gc).head<2>().norm();
+      if (d <= best_distance) best_distance = d, best = std::abs(f.value("height", mc.z()) - g.at("height").get<double>());
+    }
+    if (best) ++matched, height_error += *best;
+  }
+  return {{"table_recall", share(matched, truth.at("tables").size())},
+          {"table_height_error", matched ? nlohmann::json(height_error / double(matched)) : nlohmann::json(nullptr)}};
+}
+
+nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& objects, const Eigen::Isometry3d& t,
+                            const EvaluationParams& p) {
+  std::size_t matched = 0, correct = 0;
+  std::vector<char> used(objects.size(), 0);
+  for (const auto& g : truth.at("objects")) {
+    const Eigen::Vector3d gc = vec3(g.at("centroid"));
+    std::optional<std::size_t> best;
+    double best_distance = p.max_object_distance;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (used[i] || !objects[i].contains("centroid")) continue;
+      const double d = (t * vec3(objects[i]["centroid"]) - gc).norm();
+      if (d <= best_distance) best_distance = d, best = i;
+    }
+    if (!best) continue;
+    used[*best] = 1;
+    ++matched;
+    correct += objects[*best].value("class", "") == g.at("class").get<std::string>();
+  }
+  return {{"object_recall", share(matched, truth.at("objects").size())}, {"object_class_accuracy", share(correct, matched)}};
+}
+
+nlohmann::json scoreScans(const nlohmann::json& truth, const nlohmann::json& map, const Eigen::Isometry3d& t,
+                          const std::string& map_name) {
+  nlohmann::json per_scan = nlohmann::json::array();
+  if (!map.contains("scans")) return per_scan;
+  std::map<std::string, Eigen::Isometry3d> true_poses;
+  for (const auto& s : truth.at("scans")) true_poses[s.at("file").get<std::string>()] = poseFromJson(s.at("pose"), "ground truth scans");
+  for (const auto& s : map["scans"]) {
+    const std::string file = s.value("file", "");
+    const auto it = true_poses.find(file);
+    if (it == true_poses.end() || !s.contains("pose")) continue;
+    const Eigen::Isometry3d estimate = t * poseFromJson(s["pose"], map_name + ": scans");
+    const Eigen::Isometry3d error = it->second.inverse() * estimate;
+    per_scan.push_back({{"file", file}, {"status", s.value("status", "")},
+                        {"rotation_deg", Eigen::AngleAxisd(error.linear()).angle() * 180 / M_PI},
+                        {"translation_mm", error.translation().norm() * 1000}});
+  }
+  return per_scan;
+}
+
+}  // namespace
+
+nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& map, const std::string& map_name,
+                           const EvaluationParams& p) {
+  if (!map.is_object() || !map.contains("furniture") || !map["furniture"].is_array())
+    throw InputError(map_name, "not a semantic map or segments.json (no \"furniture\" list)");
+  const nlohmann::json objects = map.value("objects", nlohmann::json::array());
+  std::vector<FrontRecord> true_fronts, map_fronts;
+  try {
+    true_fronts = readFronts(truth.at("fronts"), false);
+    map_fronts = readFronts(map["furniture"], true);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(map_name, std::string("malformed front: ") + e.what());
+  }
+  const bool aligned = map.value("frame", "world") != "world";
+  const Eigen::Isometry3d t = aligned ? alignByFronts(true_fronts, map_fronts, p) : Eigen::Isometry3d::Identity();
+  const std::vector<FrontRecord> placed = movedAll(map_fronts, t);
+  const auto pairs = matchFronts(true_fronts, placed, p);
+  std::size_t same_class = 0, same_articulation = 0;
+  double corner_error = 0;
+  for (const auto& [ti, mi] : pairs) {
+    same_class += true_fronts[ti].cls == placed[mi].cls;
+    same_articulation += !placed[mi].articulation.empty() &&
+                         placed[mi].articulation == (true_fronts[ti].cls == "drawer" ? "prismatic" : "revolute");
+    for (int k = 0; k < 4; ++k) corner_error += (true_fronts[ti].corners[k] - placed[mi].corners[k]).norm() / 4;
+  }
+  nlohmann::json scores = {
+      {"format", "kitchenmap-evaluation/1"},
+      {"aligned_from_fronts", aligned},
+      {"fronts_true", true_fronts.size()},
+      {"fronts_mapped", map_fronts.size()},
+      {"fronts_matched", pairs.size()},
+      {"front_recall", share(pairs.size(), true_fronts.size())},
+      {"front_precision", share(pairs.size(), map_fronts.size())},
+      {"door_drawer_accuracy", share(same_class, pairs.size())},
+      {"articulation_accuracy", share(same_articulation, pairs.size())},
+      {"corner_error", pairs.empty() ? nlohmann::json(nullptr) : nlohmann::json(corner_error / double(pairs.size()))}};
+  scores.update(scoreTables(truth, map["furniture"], t, p));
+  scores.update(scoreObjects(truth, objects, t, p));
+  scores["scans"] = scoreScans(truth, map, t, map_name);
+  const double overall = (scores["front_recall"].get<double>() + scores["front_precision"].get<double>() +
+                          scores["door_drawer_accuracy"].get<double>() + scores["table_recall"].get<double>() +
+                          scores["object_recall"].get<double>()) / 5;
+  scores["score"] = overall;
+  return scores;
+}
+
+}  // namespace kitchenmap::sim
