@@ -54,26 +54,28 @@ bool RnDIcp::performNextIteration() {
     return false;
   }
   recent_.push_front(state_.transform);
-  if (recent_.size() > kCycleLength) recent_.pop_back();
+  if (recent_.size() > kProgressWindow) recent_.pop_back();
   state_.transform = *step * state_.transform;
   state_.last_rotation = Eigen::AngleAxisd(step->linear()).angle();
   state_.last_translation = step->translation().norm();
   moveData();
-  state_.converged = isSmall(*step) || returnedToRecent() || (params_.error_threshold > 0 && state_.rmse < params_.error_threshold);
+  state_.converged = isSmall(*step) || madeNoNetProgress() ||
+                     (params_.error_threshold > 0 && state_.rmse < params_.error_threshold);
   return true;
 }
 
-bool RnDIcp::isSmall(const Eigen::Isometry3d& motion) const {
-  return Eigen::AngleAxisd(motion.linear()).angle() < params_.rotation_epsilon &&
-         motion.translation().norm() < params_.translation_epsilon;
+bool RnDIcp::isSmall(const Eigen::Isometry3d& motion, double steps) const {
+  return Eigen::AngleAxisd(motion.linear()).angle() < steps * params_.rotation_epsilon &&
+         motion.translation().norm() < steps * params_.translation_epsilon;
 }
 
-// Matches that flip between a few sets make the iteration cycle through the same transforms
-// for ever; having come back to one of them (recent_[0] is the transform one step ago) is
-// convergence, as nothing new would follow.
-bool RnDIcp::returnedToRecent() const {
-  for (std::size_t lag = 1; lag < recent_.size(); ++lag)
-    if (isSmall(recent_[lag].inverse() * state_.transform)) return true;
+// Matches that flip between a few sets make the iteration cycle through the same transforms, or
+// creep along a weakly constrained direction (a wall of fronts), for ever. When the net motion
+// over the last k steps (recent_[k - 1] is the transform k steps ago) is below k single-step
+// epsilons, more iterations change nothing that matters.
+bool RnDIcp::madeNoNetProgress() const {
+  for (std::size_t k = 2; k <= recent_.size(); ++k)
+    if (isSmall(recent_[k - 1].inverse() * state_.transform, double(k))) return true;
   return false;
 }
 

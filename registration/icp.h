@@ -23,8 +23,9 @@ struct IcpParams {
   int max_iterations = 100;
   double rotation_epsilon = 1e-5;     // radians: converged once an iteration rotates less ...
   double translation_epsilon = 1e-6;  // ... and moves less than this many metres, or once the
-                                      // transform comes back to within these of one of the
-                                      // last few (matches flipping between sets: a cycle)
+                                      // net motion over the last k <= 10 steps is below k times
+                                      // these (matches flipping between sets make ICP cycle or
+                                      // creep without getting anywhere)
   double error_threshold = 0;         // metres: converged once the RMS match distance is below
 };
 
@@ -56,10 +57,10 @@ class RnDIcp {
 
  private:
   void moveData();
-  bool isSmall(const Eigen::Isometry3d& motion) const;
-  bool returnedToRecent() const;
+  bool isSmall(const Eigen::Isometry3d& motion, double steps = 1) const;
+  bool madeNoNetProgress() const;
 
-  static constexpr std::size_t kCycleLength = 4;  // the longest cycle of transforms detected
+  static constexpr std::size_t kProgressWindow = 10;  // steps over which net progress is judged
 
   IcpComponents components_;
   IcpParams params_;

@@ -1,5 +1,6 @@
 #include "simulation/simulated_session.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -59,10 +60,15 @@ void writeLabels(const std::string& path, const std::vector<int>& labels) {
 std::vector<Eigen::Isometry3d> sensorPath(const Kitchen& kitchen, int views, std::uint64_t seed) {
   std::vector<Eigen::Isometry3d> poses;
   Random random(seed, 7777);
-  const double x0 = kitchen.room.min().x() + 0.8, x1 = kitchen.room.max().x() - 0.8;
+  // Along the room, at most kMaxStep apart so that consecutive views overlap well over half
+  // (a 58 degree camera 2 m from the fronts sees 2.2 m of them).
+  constexpr double kMaxStep = 0.6;
+  const double room_x0 = kitchen.room.min().x() + 0.8, room_x1 = kitchen.room.max().x() - 0.8;
+  const double span = std::min(room_x1 - room_x0, kMaxStep * std::max(0, views - 1));
+  const double x0 = (room_x0 + room_x1 - span) / 2, x1 = x0 + span;
   for (int k = 0; k < views; ++k) {
     const double s = views > 1 ? double(k) / (views - 1) : 0.5;
-    const double yaw = (0.5 - s) * 0.5 + 0.1 * (random.uniform() - 0.5);   // turned towards the row's middle
+    const double yaw = (s - 0.5) * 0.5 + 0.1 * (random.uniform() - 0.5);   // turned towards the row's middle
     const double pitch = (25 + 10 * random.uniform()) * M_PI / 180;        // looking down
     const Eigen::Vector3d forward(-std::sin(yaw) * std::cos(pitch), std::cos(yaw) * std::cos(pitch), -std::sin(pitch));
     const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();

@@ -21,7 +21,8 @@ struct SimulationParams {
   std::uint64_t seed = 1;
 };
 
-// The sensor poses of the path (sensor frame -> world), 1.2-1.6 m high, facing the cabinets.
+// The sensor poses of the path (sensor frame -> world), 1.2-1.6 m high, facing the cabinets,
+// at most 0.6 m apart along the row.
 std::vector<Eigen::Isometry3d> sensorPath(const Kitchen& kitchen, int views, std::uint64_t seed);
 
 // The ground truth document of a kitchen and its scans.

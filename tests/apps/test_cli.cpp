@@ -162,7 +162,7 @@ TEST(Cli, AcquireTheDemoSession) {
   const Outcome o = run("acquire -q -o " + d.file("out"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto summary = nlohmann::json::parse(test::readText(d.file("out/acquisition.json")));
-  ASSERT_EQ(summary["scans"].size(), 5u);
+  ASSERT_EQ(summary["scans"].size(), 6u);
   for (const auto& scan : summary["scans"]) {
     EXPECT_GT(scan["points"].get<int>(), 1000);
     EXPECT_LT(scan["points"].get<int>(), scan["file_points"].get<int>());

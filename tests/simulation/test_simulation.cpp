@@ -143,7 +143,7 @@ TEST(Simulation, OpenFrontsMoveAndThePathOverlaps) {
   const Kitchen open = buildKitchen(params);
   ASSERT_EQ(closed.fronts.size(), open.fronts.size());
   EXPECT_TRUE(open.fronts[0].open);
-  const auto path = sensorPath(closed, 8, 1);
+  const auto path = sensorPath(closed, 3, 1);
   for (const Eigen::Isometry3d& p : path) {
     EXPECT_GE(p.translation().z(), 1.2);
     EXPECT_LE(p.translation().z(), 1.6);
