@@ -157,6 +157,25 @@ TEST(Cli, MergeASessionWithoutManifest) {
   EXPECT_EQ(lines(missing.err), 1) << missing.err;
 }
 
+TEST(Cli, SimulateASessionAndEvaluateAMapAgainstIt) {
+  test::ScratchDir d;
+  const Outcome o = run("simulate --quiet --json -o " + d.file("s") + " --views 3 --columns 80 --rows 60 --hide-poses --seed 4");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["views"], 3);
+  const auto session = nlohmann::json::parse(test::readText(d.file("s/session.json")));
+  ASSERT_EQ(session["scans"].size(), 3u);
+  EXPECT_TRUE(session["scans"][0]["sensor_pose"].is_null());
+  EXPECT_GT(readCloud(d.file("s/scan_001.pcd")).size(), 1000u);
+  test::writeText(d.file("empty.json"), R"({"frame": "world", "furniture": [], "objects": []})");
+  const Outcome scored = run("evaluate --json " + d.file("s/ground_truth.json") + " " + d.file("empty.json"));
+  ASSERT_EQ(scored.exit_code, 0) << scored.err;
+  EXPECT_EQ(nlohmann::json::parse(scored.out)["score"], 0.0);
+  const Outcome not_a_map = run("evaluate " + d.file("s/ground_truth.json") + " " + d.file("s/session.json"));
+  EXPECT_EQ(not_a_map.exit_code, 2);
+  EXPECT_EQ(lines(not_a_map.err), 1) << not_a_map.err;
+  EXPECT_NE(not_a_map.err.find("session.json"), std::string::npos);
+}
+
 TEST(Cli, AcquireTheDemoSession) {
   test::ScratchDir d;
   const Outcome o = run("acquire -q -o " + d.file("out"));
