@@ -5,6 +5,7 @@ target_link_libraries(bench_acquisition PRIVATE kitchenmap_core pcl_filters pcl_
 
 include(CGAL_Eigen3_support)
 add_executable(bench_rmls bench_rmls.cpp)
+target_compile_definitions(bench_rmls PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
 target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simulation pcl_surface pcl_search pcl_kdtree
   pcl_segmentation pcl_sample_consensus pcl_filters CGAL::CGAL CGAL::Eigen3_support)
 

@@ -1,14 +1,17 @@
 // RMLS against PCL's MovingLeastSquares on surfaces of known geometry, side by side in one run:
 // error to the true surface (RMS, 95th percentile), coverage within 2 steps, and time.
 //
-//   build/bench/bench_rmls [--step S] [--repeats N]
+//   build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only]
+// (the analytic plane, sphere and cylinder, then one real mesh per class from ../shared/data/meshes)
 //   build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <pcl/ModelCoefficients.h>
@@ -28,6 +31,7 @@
 #include "core/cloud_io.h"
 
 #include "resampling/rmls.h"
+#include "simulation/mesh_surface.h"
 #include "simulation/surfaces.h"
 
 namespace {
@@ -196,16 +200,29 @@ int main(int argc, char** argv) {
   double step = 0.005;
   int repeats = 3;
   std::string real;
+  bool only_meshes = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--step") && i + 1 < argc) step = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--real") && i + 1 < argc) real = argv[++i];
+    else if (!std::strcmp(argv[i], "--meshes-only")) only_meshes = true;
   }
   if (!real.empty()) {
     runTableScene(real, step);
     return 0;
   }
-  const std::unique_ptr<AnalyticSurface> surfaces[] = {makePlanePatch(0.3), makeSphere(0.1), makeCylinder(0.05, 0.2)};
+  std::vector<std::unique_ptr<AnalyticSurface>> surfaces;
+  surfaces.push_back(makePlanePatch(0.3));
+  surfaces.push_back(makeSphere(0.1));
+  surfaces.push_back(makeCylinder(0.05, 0.2));
+  // One real mesh per object class (../shared/data/meshes), as surfaces with known geometry.
+  for (const char* cls : {"box", "can", "bottle", "bowl", "mug", "plate"}) {
+    const std::filesystem::path dir = std::filesystem::path(KITCHENMAP_SHARED_DATA) / "meshes" / cls;
+    if (!std::filesystem::is_directory(dir)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      if (entry.path().extension() == ".obj")
+        surfaces.push_back(sim::makeMeshSurface(sim::readObjStanding(entry.path().string()), std::string("mesh ") + cls));
+  }
   struct Noise {
     const char* name;
     double noise, sparse, clustered;
@@ -218,6 +235,7 @@ int main(int argc, char** argv) {
   std::printf("step %.1f mm, spacing 2 mm, fastest of %d runs, 2 threads each\n", step * 1e3, repeats);
   for (const auto& surface : surfaces)
     for (const Noise& c : cases) {
+      if (only_meshes && surface->name().rfind("mesh", 0) != 0) continue;
       SurfaceSampling s;
       s.noise_stddev = c.noise;
       s.sparse_outliers = c.sparse;

@@ -1,26 +1,15 @@
 #include "simulation/raycaster.h"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
+#include "simulation/detail/cgal_triangles.h"
 
 namespace kitchenmap::sim {
-namespace {
-using Kernel = CGAL::Simple_cartesian<double>;
-using Triangle = Kernel::Triangle_3;
-using Primitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<Triangle>::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-}  // namespace
+using namespace detail;
 
 struct Raycaster::Impl {
   explicit Impl(const TriangleMesh& mesh) {
-    auto point = [&](int i) { const Eigen::Vector3d& v = mesh.vertices[std::size_t(i)]; return Kernel::Point_3(v.x(), v.y(), v.z()); };
     triangles.reserve(mesh.size());
-    for (const Eigen::Vector3i& f : mesh.faces) triangles.emplace_back(point(f[0]), point(f[1]), point(f[2]));
-    tree.insert(triangles.begin(), triangles.end());
-    tree.build();
-    tree.accelerate_distance_queries();
+    for (const Eigen::Vector3i& f : mesh.faces) triangles.push_back(cgalTriangle(mesh, f));
+    buildTree(triangles, tree);
   }
   std::vector<Triangle> triangles;
   Tree tree;
@@ -30,8 +19,7 @@ Raycaster::Raycaster(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>(me
 Raycaster::~Raycaster() = default;
 
 std::optional<Hit> Raycaster::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {
-  const Kernel::Ray_3 ray(Kernel::Point_3(origin.x(), origin.y(), origin.z()),
-                          Kernel::Vector_3(direction.x(), direction.y(), direction.z()));
+  const Kernel::Ray_3 ray(cgalPoint(origin), Kernel::Vector_3(direction.x(), direction.y(), direction.z()));
   const auto hit = impl_->tree.first_intersection(ray);
   if (!hit) return std::nullopt;
   const Kernel::Point_3* p = boost::get<Kernel::Point_3>(&hit->first);
