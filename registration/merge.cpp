@@ -129,7 +129,7 @@ MergeResult mergeSession(const Session& session, const MergeParams& params) {
       const Attempt* best = nullptr;
       for (const Attempt& a : attempts) {
         if (a.result.status == RegistrationStatus::Ok)
-          edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.fitness});
+          edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.information});
         if (!best || (a.result.status == RegistrationStatus::Ok) > (best->result.status == RegistrationStatus::Ok) ||
             ((a.result.status == RegistrationStatus::Ok) == (best->result.status == RegistrationStatus::Ok) &&
              a.result.fitness > best->result.fitness))

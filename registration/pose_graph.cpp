@@ -1,5 +1,8 @@
 #include "registration/pose_graph.h"
 
+#include <algorithm>
+
+#include <Eigen/Cholesky>
 #include <ceres/ceres.h>
 
 namespace kitchenmap {
@@ -19,9 +22,21 @@ void poseError(const Eigen::Quaternion<T>& q, const Eigen::Matrix<T, 3, 1>& t, d
   for (int k = 0; k < 3; ++k) residual[3 + k] = T(2) * sign * q.vec()[k];
 }
 
+// The square root of an edge's information in residual coordinates (translation / scale first,
+// then rotation), so that |sqrt_information * residual|^2 is the edge's cost.
+Information residualSqrtInformation(const Information& information, double scale) {
+  Information permuted;  // (w, v) -> (v, w), with v measured in units of `scale`
+  permuted << information.bottomRightCorner<3, 3>() * scale * scale, information.bottomLeftCorner<3, 3>() * scale,
+      information.topRightCorner<3, 3>() * scale, information.topLeftCorner<3, 3>();
+  const double regularisation = 1e-9 * std::max(1e-12, permuted.trace());
+  const Eigen::LLT<Information> llt(permuted + regularisation * Information::Identity());
+  return llt.matrixU();
+}
+
 struct EdgeResidual {
-  EdgeResidual(const Eigen::Isometry3d& relative, double weight, double scale)
-      : q_measured(relative.linear()), t_measured(relative.translation()), sqrt_weight(std::sqrt(weight)), scale(scale) {}
+  EdgeResidual(const Eigen::Isometry3d& relative, const Information& information, double scale)
+      : q_measured(relative.linear()), t_measured(relative.translation()),
+        sqrt_information(residualSqrtInformation(information, scale)), scale(scale) {}
 
   template <typename T>
   bool operator()(const T* q_from, const T* t_from, const T* q_to, const T* t_to, T* residual) const {
@@ -33,14 +48,19 @@ struct EdgeResidual {
     const Eigen::Quaternion<T> q_inv = q_measured.conjugate().cast<T>();
     const Eigen::Quaternion<T> q_err = q_inv * q_est;
     const Eigen::Matrix<T, 3, 1> t_err = q_inv * (t_est - t_measured.cast<T>());
-    poseError(q_err, t_err, scale, residual);
-    for (int k = 0; k < 6; ++k) residual[k] *= T(sqrt_weight);
+    T raw[6];
+    poseError(q_err, t_err, scale, raw);
+    for (int r = 0; r < 6; ++r) {
+      residual[r] = T(0);
+      for (int c = r; c < 6; ++c) residual[r] += T(sqrt_information(r, c)) * raw[c];
+    }
     return true;
   }
 
   Eigen::Quaterniond q_measured;
   Eigen::Vector3d t_measured;
-  double sqrt_weight, scale;
+  Information sqrt_information;
+  double scale;
 };
 
 struct PriorResidual {
@@ -76,7 +96,7 @@ std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isomet
   ceres::Problem problem;
   for (const PoseGraphEdge& e : edges) {
     auto* cost = new ceres::AutoDiffCostFunction<EdgeResidual, 6, 4, 3, 4, 3>(
-        new EdgeResidual(e.relative, e.weight, params.metres_per_radian));
+        new EdgeResidual(e.relative, e.information, params.metres_per_radian));
     problem.AddResidualBlock(cost, nullptr, blocks[e.from].q, blocks[e.from].t, blocks[e.to].q, blocks[e.to].t);
   }
   for (const PosePrior& p : priors) {

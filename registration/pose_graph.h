@@ -9,10 +9,16 @@
 
 namespace kitchenmap {
 
+using Information = Eigen::Matrix<double, 6, 6>;
+
 struct PoseGraphEdge {
   std::size_t from = 0, to = 0;  // scan indices
   Eigen::Isometry3d relative = Eigen::Isometry3d::Identity();  // scan `from` frame -> scan `to` frame
-  double weight = 1;             // confidence, e.g. the registration's fitness
+  // How well the registration fixed each direction of the relative pose, for a small motion
+  // (rotation w, translation v) in the `from` frame: the cost of (w, v) is (w, v)' I (w, v).
+  // A point-to-plane Hessian: a wall of fronts fixes nothing along itself, and so the graph
+  // leaves those directions to the other edges and the priors.
+  Information information = Information::Identity();
 };
 
 struct PosePrior {

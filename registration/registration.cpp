@@ -105,6 +105,7 @@ IcpComponents makeComponents(const RegistrationParams& params, double voxel, boo
 
 struct Fit {
   double fitness = 0, rmse = 0;
+  Eigen::Matrix<double, 6, 6> hessian = Eigen::Matrix<double, 6, 6>::Zero();  // point-to-plane, (w, v) in the source frame
 };
 
 // A source point fits when a target point is within `distance` and their surfaces agree (normals
@@ -115,9 +116,9 @@ Fit measureFit(const PreparedCloud& source, const PreparedCloud& target, const E
   const Eigen::Matrix3f r = t.topLeftCorner<3, 3>().cast<float>();
   const Eigen::Vector3f tr = t.topRightCorner<3, 1>().cast<float>();
   const float limit = float(distance * distance);
-  std::size_t hits = 0;
-  double sum_sq = 0;
-#pragma omp parallel for reduction(+ : hits, sum_sq) schedule(static)
+  std::vector<std::int64_t> match(source.points.size(), -1);
+  std::vector<float> squared(source.points.size(), 0.f);
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(source.points.size()); ++i) {
     const Point& p = source.points[i];
     std::uint32_t idx;
@@ -125,10 +126,24 @@ Fit measureFit(const PreparedCloud& source, const PreparedCloud& target, const E
     if (target.index->nearest(r * p.getVector3fMap() + tr, 1, &idx, &sq) != 1 || sq > limit) continue;
     const float agreement = (r * p.getNormalVector3fMap()).dot(target.points[idx].getNormalVector3fMap());
     if (std::isfinite(agreement) && std::abs(agreement) < kMinNormalAgreement) continue;
-    ++hits;
-    sum_sq += sq;
+    match[i] = idx;
+    squared[i] = sq;
   }
+  // Summed in point order, so that the figures do not depend on the thread count.
   Fit f;
+  std::size_t hits = 0;
+  double sum_sq = 0;
+  const Eigen::Matrix3d rt = t.topLeftCorner<3, 3>().transpose();
+  for (std::size_t i = 0; i < source.points.size(); ++i) {
+    if (match[i] < 0) continue;
+    ++hits;
+    sum_sq += squared[i];
+    const Eigen::Vector3d n = rt * target.points[std::size_t(match[i])].getNormalVector3fMap().cast<double>();
+    if (!n.allFinite()) continue;
+    Eigen::Matrix<double, 6, 1> j;
+    j << source.points[i].getVector3fMap().cast<double>().cross(n), n;
+    f.hessian.noalias() += j * j.transpose();
+  }
   if (!source.points.empty()) f.fitness = double(hits) / double(source.points.size());
   if (hits) f.rmse = std::sqrt(sum_sq / double(hits));
   return f;
@@ -183,6 +198,9 @@ RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& targ
   const Fit fit = measureFit(source, target, r.transform, r.inlier_distance);
   r.fitness = fit.fitness;
   r.rmse = fit.rmse;
+  // Least-squares information: the Hessian over the noise variance (at least a quarter voxel).
+  const double sigma = std::max(fit.rmse, 0.25 * voxel);
+  r.information = fit.hessian / (sigma * sigma);
   if (state.failed) r.status = RegistrationStatus::Failed;
   else if (r.fitness < params.min_fitness) r.status = RegistrationStatus::LowOverlap;
   else if (!state.converged) r.status = RegistrationStatus::NotConverged;

@@ -76,6 +76,9 @@ struct RegistrationResult {
   double voxel = 0;        // metres, the resolution used
   double inlier_distance = 0;
   std::string initialisation;  // which start won: "given", "identity", "pca", "global"
+  // How well each direction of the transform is fixed: the point-to-plane Hessian of the fitting
+  // points over the squared rmse, for a small motion (rotation w, translation v) of the source.
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 // One cloud after steps 1, 3, 4 and 5, ready to be either side of a registration. Immutable;

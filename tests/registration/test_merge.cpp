@@ -28,8 +28,8 @@ std::vector<Eigen::Isometry3d> chain() {
 TEST(PoseGraph, ExactEdgesPullAPerturbedPoseBack) {
   const std::vector<Eigen::Isometry3d> truth = chain();
   std::vector<PoseGraphEdge> edges;
-  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], 1.0});
-  edges.push_back({3, 1, truth[1].inverse() * truth[3], 1.0});
+  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], Information::Identity()});
+  edges.push_back({3, 1, truth[1].inverse() * truth[3], Information::Identity()});
   std::vector<Eigen::Isometry3d> initial = truth;
   initial[2] = pose(5, {1, 0, 0}, {0.1, -0.1, 0.05}) * truth[2];
   const auto solved = optimisePoseGraph(initial, edges, {}, PoseGraphParams{});
@@ -42,8 +42,8 @@ TEST(PoseGraph, ExactEdgesPullAPerturbedPoseBack) {
 TEST(PoseGraph, ALoopSpreadsTheErrorOfOneBadEdge) {
   const std::vector<Eigen::Isometry3d> truth = chain();
   std::vector<PoseGraphEdge> edges;
-  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], 1.0});
-  edges.push_back({3, 0, truth[3], 1.0});
+  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], Information::Identity()});
+  edges.push_back({3, 0, truth[3], Information::Identity()});
   edges[1].relative = pose(2, {0, 0, 1}, {0.02, 0, 0}) * edges[1].relative;  // one wrong edge
   // Chaining the edges puts the last pose off by the wrong edge's full error; the graph spreads it.
   std::vector<Eigen::Isometry3d> chained(truth.size(), Eigen::Isometry3d::Identity());
