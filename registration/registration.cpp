@@ -1,6 +1,7 @@
 #include "registration/registration.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -8,7 +9,6 @@
 #include "core/knn.h"
 #include "core/normals.h"
 #include "core/pca_alignment.h"
-#include "core/progress.h"
 #include "core/voxel_reduction.h"
 
 namespace kitchenmap {
