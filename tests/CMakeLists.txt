@@ -36,7 +36,8 @@ add_dependencies(test_apps kitchenmap)
 gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)
 
 add_executable(test_registration registration/test_merge.cpp registration/test_registration.cpp)
-target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenmap_ground_truth kitchenmap_registration GTest::gtest_main)
+target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenmap_ground_truth kitchenmap_registration
+  kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)
 
 add_executable(test_simulation simulation/test_simulation.cpp)

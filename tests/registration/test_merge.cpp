@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cloud_io.h"
+#include "core/pose_json.h"
 #include "registration/merge.h"
+#include "simulation/simulated_session.h"
 #include "tests/support/ground_truth.h"
 #include "tests/support/test_support.h"
 
@@ -125,6 +127,28 @@ TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
   ASSERT_EQ(poses["scans"].size(), 3u);
   EXPECT_EQ(poses["scans"][1]["status"], "ok");
   EXPECT_TRUE(poses["scans"][1]["pose"].contains("quaternion_xyzw"));
+}
+
+TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
+  test::ScratchDir dir;
+  sim::SimulationParams simulation;
+  simulation.sensor.columns = 320;
+  simulation.sensor.rows = 240;
+  simulation.views = 3;
+  simulation.hide_poses = true;
+  sim::simulateSession(simulation, dir.path());
+  const Session session = readSession(dir.path());
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const MergeResult r = mergeSession(session, MergeParams{});
+  ASSERT_EQ(r.scans.size(), 3u);
+  const Eigen::Isometry3d true0 = poseFromJson(truth["scans"][0]["pose"], "truth");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
+    const Eigen::Matrix4d est = (r.scans[0].pose.inverse() * r.scans[i].pose).matrix();
+    const Eigen::Matrix4d tru = (true0.inverse() * poseFromJson(truth["scans"][i]["pose"], "truth")).matrix();
+    EXPECT_LT(truth::rotationErrorDegrees(est, tru), 1.0) << i;
+    EXPECT_LT(truth::translationError(est, tru), 0.05) << i;
+  }
 }
 
 }  // namespace
