@@ -40,6 +40,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 add_subdirectory(core)
 add_subdirectory(registration)
 add_subdirectory(resampling)
+add_subdirectory(segmentation)
 add_subdirectory(simulation)
 add_subdirectory(apps)
 

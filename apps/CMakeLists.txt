@@ -8,8 +8,9 @@ add_executable(kitchenmap
   cmd_merge.cpp
   cmd_register.cpp
   cmd_resample.cpp
+  cmd_segment.cpp
   cmd_simulate.cpp
   registration_options.cpp
 )
 target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
-target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_simulation CLI11::CLI11)
+target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_segmentation kitchenmap_simulation CLI11::CLI11)

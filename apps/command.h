@@ -52,6 +52,7 @@ void addRegisterCommand(CLI::App& app, Run& run);
 void addMergeCommand(CLI::App& app, Run& run);
 void addSimulateCommand(CLI::App& app, Run& run);
 void addEvaluateCommand(CLI::App& app, Run& run);
+void addSegmentCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.
 std::string defaultSessionDirectory();

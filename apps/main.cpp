@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app::addMergeCommand(app, run);
   app::addSimulateCommand(app, run);
   app::addEvaluateCommand(app, run);
+  app::addSegmentCommand(app, run);
   app::addResampleCommand(app, run);
   try {
     app.parse(argc, argv);

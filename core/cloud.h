@@ -51,4 +51,11 @@ CloudData emptyLike(const CloudData& data);
 CloudData selectPoints(const CloudData& data, const std::vector<bool>& keep);
 CloudData selectPoints(const CloudData& data, const std::vector<std::uint32_t>& indices);
 
+// Every point of the file `data` was read from, in file order and with its width and height:
+// the finite points where they were, NaN points where the file had non-finite ones. Intensity
+// and label follow (0 for the NaN points). `per_point` values (one per finite point) are laid out
+// the same way into `file_values`, with `fill` for the NaN points.
+CloudData inFileLayout(const CloudData& data);
+std::vector<std::int32_t> inFileLayout(const CloudData& data, const std::vector<std::int32_t>& per_point, std::int32_t fill);
+
 }  // namespace kitchenmap

@@ -308,7 +308,10 @@ void writePcd(const std::string& path, const CloudData& data, const std::vector<
   for (const detail::OutColumn& c : cols) header << ' ' << c.pcd_type;
   header << "\nCOUNT";
   for (std::size_t i = 0; i < cols.size(); ++i) header << " 1";
-  header << "\nWIDTH " << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+  // An organised cloud (from inFileLayout) keeps its width and height.
+  const bool organised = data.height > 1 && std::size_t(data.width) * data.height == n;
+  header << "\nWIDTH " << (organised ? data.width : n) << "\nHEIGHT " << (organised ? data.height : 1u)
+         << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
   const std::string body = detail::packRows(cols, n);
   writeFileAtomically(path, [&](std::ostream& out) {
     out << header.str();

@@ -43,3 +43,7 @@ gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)
 add_executable(test_simulation simulation/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE kitchenmap_test_support kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_simulation DISCOVERY_TIMEOUT 60)
+
+add_executable(test_segmentation segmentation/test_segmentation.cpp)
+target_link_libraries(test_segmentation PRIVATE kitchenmap_test_support kitchenmap_segmentation GTest::gtest_main)
+gtest_discover_tests(test_segmentation DISCOVERY_TIMEOUT 60)

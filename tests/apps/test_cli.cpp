@@ -176,6 +176,26 @@ TEST(Cli, SimulateASessionAndEvaluateAMapAgainstIt) {
   EXPECT_NE(not_a_map.err.find("session.json"), std::string::npos);
 }
 
+TEST(Cli, SegmentKeepsTheInputLayoutInItsLabels) {
+  test::ScratchDir d;
+  const std::string in = test::sharedData("real/table_scene_mug_stereo_textured.pcd");
+  const Outcome o = run("segment --quiet --json --tabletop " + in + " -o " + d.file("out"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto figures = nlohmann::json::parse(o.out);
+  EXPECT_EQ(figures["tables"], 1);
+  EXPECT_GE(figures["objects"].get<int>(), 1);  // the mug
+  const CloudData labels = readCloud(d.file("out/labels.pcd"));
+  EXPECT_EQ(labels.width, 640u);
+  EXPECT_EQ(labels.height, 480u);
+  EXPECT_EQ(labels.dropped_nonfinite, 97920u);
+  ASSERT_TRUE(labels.fields.label);
+  const auto doc = nlohmann::json::parse(test::readText(d.file("out/segments.json")));
+  EXPECT_EQ(doc["format"], "kitchenmap-semantic-map/1");
+  EXPECT_EQ(doc["furniture"][0]["class"], "table");
+  EXPECT_EQ(doc["objects"][0]["class"], "unknown");
+  EXPECT_EQ(doc["objects"][0]["on"], doc["furniture"][0]["id"]);
+}
+
 TEST(Cli, AcquireTheDemoSession) {
   test::ScratchDir d;
   const Outcome o = run("acquire -q -o " + d.file("out"));

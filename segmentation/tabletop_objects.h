@@ -1,0 +1,32 @@
+#pragma once
+// Objects standing on a support surface: the points above its outline up to a height limit,
+// clustered by Euclidean distance, each cluster kept when it touches the surface.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/cloud.h"
+#include "segmentation/support_surfaces.h"
+
+namespace kitchenmap {
+
+struct ObjectParams {
+  double min_height = 0.03;        // metres above the surface: lower points belong to it
+  double max_height = 0.50;        // metres above the surface: higher points are not on it
+  double cluster_distance = 0.015; // metres: points closer than this belong to one object
+  std::size_t min_points = 30;
+  double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
+};
+
+struct ObjectCandidate {
+  std::vector<std::uint32_t> points;  // indices into the cloud, ascending
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::AlignedBox3d bbox;
+  std::size_t surface = 0;            // index into the surfaces searched
+};
+
+std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
+                                           const ObjectParams& params, int threads = 0);
+
+}  // namespace kitchenmap
