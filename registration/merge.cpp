@@ -74,6 +74,49 @@ std::vector<Attempt> closeLoops(std::size_t i, const std::vector<PreparedCloudPt
   return attempts;
 }
 
+// The first scan is the reference: its sensor pose, or the frame of the model.
+MergedScan placeFirstScan(const Session& session, std::vector<Eigen::Isometry3d>& poses) {
+  MergedScan m;
+  m.entry = session.scans[0];
+  m.status = RegistrationStatus::Ok;
+  m.fitness = 1;
+  poses[0] = session.scans[0].sensor_pose ? *session.scans[0].sensor_pose : Eigen::Isometry3d::Identity();
+  return m;
+}
+
+bool isOk(const RegistrationResult& r) { return r.status == RegistrationStatus::Ok; }
+
+// Registers scan i against its neighbours and loop closures, adds the successful registrations
+// to `edges`, and places it: at the first successful registration's pose, else at its sensor
+// pose or its predecessor's (then it is left out of the model, with its best attempt's status).
+MergedScan placeScan(const Session& session, std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
+                     const std::vector<MergedScan>& merged, const MergeParams& params,
+                     std::vector<Eigen::Isometry3d>& poses, std::vector<PoseGraphEdge>& edges) {
+  std::optional<Eigen::Isometry3d> estimate;
+  std::vector<Attempt> attempts = registerAgainstNeighbours(session, i, prepared, merged, poses, params, estimate);
+  if (estimate) {
+    const std::vector<Attempt> loops = closeLoops(i, prepared, merged, poses, params, *estimate);
+    attempts.insert(attempts.end(), loops.begin(), loops.end());
+  }
+  MergedScan m;
+  m.entry = session.scans[i];
+  const Attempt* best = nullptr;
+  for (const Attempt& a : attempts) {
+    if (isOk(a.result)) edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.information});
+    if (!best || isOk(a.result) > isOk(best->result) ||
+        (isOk(a.result) == isOk(best->result) && a.result.fitness > best->result.fitness))
+      best = &a;
+  }
+  if (best) {
+    m.status = estimate ? RegistrationStatus::Ok : best->result.status;
+    m.fitness = best->result.fitness;
+    m.rmse = best->result.rmse;
+  }
+  const auto& sensor_pose = session.scans[i].sensor_pose;
+  poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
+  return m;
+}
+
 CloudData fuse(const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& scans, double voxel,
                bool color) {
   Cloud all;
@@ -111,42 +154,12 @@ MergeResult mergeSession(const Session& session, const MergeParams& params) {
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
     prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
     color = color && scan.data.fields.color;
-    const auto& sensor_pose = session.scans[i].sensor_pose;
-    if (sensor_pose) priors.push_back({i, *sensor_pose, params.prior_weight});
-    MergedScan m;
-    m.entry = session.scans[i];
-    if (i == 0) {
-      m.status = RegistrationStatus::Ok;
-      m.fitness = 1;
-      poses[0] = sensor_pose ? *sensor_pose : Eigen::Isometry3d::Identity();
-    } else {
-      std::optional<Eigen::Isometry3d> estimate;
-      std::vector<Attempt> attempts = registerAgainstNeighbours(session, i, prepared, result.scans, poses, params, estimate);
-      if (estimate) {
-        const std::vector<Attempt> loops = closeLoops(i, prepared, result.scans, poses, params, *estimate);
-        attempts.insert(attempts.end(), loops.begin(), loops.end());
-      }
-      const Attempt* best = nullptr;
-      for (const Attempt& a : attempts) {
-        if (a.result.status == RegistrationStatus::Ok)
-          edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.information});
-        if (!best || (a.result.status == RegistrationStatus::Ok) > (best->result.status == RegistrationStatus::Ok) ||
-            ((a.result.status == RegistrationStatus::Ok) == (best->result.status == RegistrationStatus::Ok) &&
-             a.result.fitness > best->result.fitness))
-          best = &a;
-      }
-      if (best) {
-        m.status = estimate ? RegistrationStatus::Ok : best->result.status;
-        m.fitness = best->result.fitness;
-        m.rmse = best->result.rmse;
-      }
-      poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
-    }
-    result.scans.push_back(m);
+    if (const auto& sensor_pose = session.scans[i].sensor_pose) priors.push_back({i, *sensor_pose, params.prior_weight});
+    result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
+                                  : placeScan(session, i, prepared, result.scans, params, poses, edges));
     progress.advance();
   }
-  PoseGraphParams graph = params.pose_graph;
-  poses = optimisePoseGraph(poses, edges, priors, graph);
+  poses = optimisePoseGraph(poses, edges, priors, params.pose_graph);
   for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
   result.edges = edges.size();
   result.world_frame = !priors.empty();
