@@ -40,6 +40,58 @@ std::string utcNow() {
   return text;
 }
 
+// 0 other, 1 a supporting surface, k >= 2 the object objects[k - 2] (formats.md section 3).
+std::vector<std::int32_t> pointLabels(const CloudData& data, const std::vector<SupportSurface>& tables,
+                                      const std::vector<ObjectCandidate>& objects) {
+  std::vector<std::int32_t> labels(data.size(), 0);
+  for (const SupportSurface& t : tables)
+    for (std::uint32_t i : t.points) labels[i] = 1;
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    for (std::uint32_t i : objects[k].points) labels[i] = std::int32_t(k + 2);
+  return labels;
+}
+
+nlohmann::json objectJson(const ObjectCandidate& c, std::size_t k, const std::vector<SupportSurface>& tables) {
+  // Its pose: origin at the centre of its base, on the table's plane.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d up = tables[c.surface].plane.head<3>();
+  pose.translation() = c.centroid - up * (up.dot(c.centroid) + tables[c.surface].plane[3]);
+  return {{"id", "o" + std::to_string(k)}, {"class", "unknown"}, {"confidence", 0.0},
+          {"ranking", nlohmann::json::array()}, {"centroid", vec(c.centroid)},
+          {"bbox", {{"min", vec(c.bbox.min())}, {"max", vec(c.bbox.max())}}}, {"pose", poseToJson(pose)},
+          {"on", "f" + std::to_string(c.surface)}, {"points", c.points.size()}};
+}
+
+// A complete formats.md section-2 document with one region.
+nlohmann::json segmentsDocument(const CloudData& data, const std::vector<SupportSurface>& tables,
+                                const std::vector<ObjectCandidate>& objects, const std::optional<Eigen::Vector4d>& ground,
+                                const SegmentOptions& o) {
+  nlohmann::json furniture = nlohmann::json::array(), object_list = nlohmann::json::array(), ids = nlohmann::json::array(),
+                 object_ids = nlohmann::json::array();
+  for (std::size_t t = 0; t < tables.size(); ++t) {
+    furniture.push_back(surfaceJson(tables[t], "f" + std::to_string(t), "table"));
+    ids.push_back("f" + std::to_string(t));
+  }
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    object_list.push_back(objectJson(objects[k], k, tables));
+    object_ids.push_back("o" + std::to_string(k));
+  }
+  Eigen::AlignedBox3d bounds;
+  for (const Point& p : data.cloud) bounds.extend(p.getVector3fMap().cast<double>());
+  const SupportParams& sp = o.support;
+  return {{"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
+          {"provenance", {{"version", "0.1.0"}, {"created", utcNow()}, {"seed", o.common.seed}, {"session", o.cloud},
+                          {"config", {{"tabletop", o.tabletop}, {"up", vec(sp.up)}, {"min_table_height", sp.min_table_height},
+                                      {"max_table_height", sp.max_table_height}, {"min_area", sp.min_area}}}}},
+          {"ground_plane", ground ? nlohmann::json({(*ground)[0], (*ground)[1], (*ground)[2], (*ground)[3]}) : nlohmann::json(nullptr)},
+          {"scans", nlohmann::json::array()},
+          {"regions", {{{"id", "r0"}, {"class", "kitchen"}, {"bbox", {{"min", vec(bounds.min())}, {"max", vec(bounds.max())}}},
+                        {"gateways", nlohmann::json::array()}, {"furniture", ids}, {"objects", object_ids}}}},
+          {"gateways", nlohmann::json::array()},
+          {"furniture", furniture},
+          {"objects", object_list}};
+}
+
 }  // namespace
 
 void addSegmentCommand(CLI::App& app, Run& run) {
@@ -79,45 +131,9 @@ void addSegmentCommand(CLI::App& app, Run& run) {
       ground = scene.ground;
     }
     const std::vector<ObjectCandidate> objects = findObjectsOn(data.cloud, tables, o->objects, o->common.threads);
-    // Labels: 0 other, 1 a supporting surface, k >= 2 the object objects[k - 2].
-    std::vector<std::int32_t> labels(data.size(), 0);
-    for (const SupportSurface& t : tables)
-      for (std::uint32_t i : t.points) labels[i] = 1;
-    for (std::size_t k = 0; k < objects.size(); ++k)
-      for (std::uint32_t i : objects[k].points) labels[i] = std::int32_t(k + 2);
-    nlohmann::json furniture = nlohmann::json::array(), object_list = nlohmann::json::array(), ids = nlohmann::json::array(),
-                   object_ids = nlohmann::json::array();
-    for (std::size_t t = 0; t < tables.size(); ++t) {
-      furniture.push_back(surfaceJson(tables[t], "f" + std::to_string(t), "table"));
-      ids.push_back("f" + std::to_string(t));
-    }
-    for (std::size_t k = 0; k < objects.size(); ++k) {
-      const ObjectCandidate& c = objects[k];
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      const Eigen::Vector3d up = tables[c.surface].plane.head<3>();
-      pose.translation() = c.centroid - up * (up.dot(c.centroid) + tables[c.surface].plane[3]);
-      object_list.push_back({{"id", "o" + std::to_string(k)}, {"class", "unknown"}, {"confidence", 0.0},
-                             {"ranking", nlohmann::json::array()}, {"centroid", vec(c.centroid)},
-                             {"bbox", {{"min", vec(c.bbox.min())}, {"max", vec(c.bbox.max())}}}, {"pose", poseToJson(pose)},
-                             {"on", "f" + std::to_string(c.surface)}, {"points", c.points.size()}});
-      object_ids.push_back("o" + std::to_string(k));
-    }
-    Eigen::AlignedBox3d bounds;
-    for (const Point& p : data.cloud) bounds.extend(p.getVector3fMap().cast<double>());
-    const nlohmann::json doc = {
-        {"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
-        {"provenance", {{"version", "0.1.0"}, {"created", utcNow()}, {"seed", o->common.seed}, {"session", o->cloud},
-                        {"config", {{"tabletop", o->tabletop}, {"up", vec(sp.up)}, {"min_table_height", sp.min_table_height},
-                                    {"max_table_height", sp.max_table_height}, {"min_area", sp.min_area}}}}},
-        {"ground_plane", ground ? nlohmann::json({(*ground)[0], (*ground)[1], (*ground)[2], (*ground)[3]}) : nlohmann::json(nullptr)},
-        {"scans", nlohmann::json::array()},
-        {"regions", {{{"id", "r0"}, {"class", "kitchen"}, {"bbox", {{"min", vec(bounds.min())}, {"max", vec(bounds.max())}}},
-                      {"gateways", nlohmann::json::array()}, {"furniture", ids}, {"objects", object_ids}}}},
-        {"gateways", nlohmann::json::array()},
-        {"furniture", furniture},
-        {"objects", object_list}};
+    const nlohmann::json doc = segmentsDocument(data, tables, objects, ground, *o);
     ensureDirectory(o->out);
-    writeCloud(o->out + "/labels.pcd", inFileLayout(data), {{"label", inFileLayout(data, labels, 0)}});
+    writeCloud(o->out + "/labels.pcd", inFileLayout(data), {{"label", inFileLayout(data, pointLabels(data, tables, objects), 0)}});
     writeFileAtomically(o->out + "/segments.json", [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
     nlohmann::json figures = {{"tables", tables.size()}, {"objects", objects.size()}};
     if (!tables.empty()) figures["table_height"] = tables.front().height;
