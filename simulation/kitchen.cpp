@@ -82,41 +82,59 @@ class Builder {
   void front(double x0, double x1, double z0, double z1, const std::string& cls, bool hinge_left, bool wall_unit) {
     const double gap = between(random_, 0.002, 0.004) / 2;
     x0 += gap, x1 -= gap, z0 += gap, z1 -= gap;
-    Front f;
-    f.cls = cls;
     const double y_back = wall_unit ? kRoomDepth - kWallCabinetDepth : kRoomDepth - kCarcassDepth;
     const double y = y_back - kFrontThickness;  // the outer face
-    f.part = part("front", "front " + std::to_string(k_.fronts.size()) + " (" + cls + ")", front_);
+    const int index = int(k_.fronts.size());
+    Front f;
+    f.cls = cls;
+    f.part = part("front", "front " + std::to_string(index) + " (" + cls + ")", front_);
     f.corners = {Eigen::Vector3d(x0, y, z0), Eigen::Vector3d(x1, y, z0), Eigen::Vector3d(x1, y, z1), Eigen::Vector3d(x0, y, z1)};
-    const bool open = std::find(params_.open_fronts.begin(), params_.open_fronts.end(), int(k_.fronts.size())) != params_.open_fronts.end();
-    f.open = open;
-    const bool bar = random_.uniform() < 0.7;
-    f.handle_kind = bar ? "bar" : "knob";
-    Eigen::Vector3d handle;
-    if (cls == "drawer") {
+    f.open = std::find(params_.open_fronts.begin(), params_.open_fronts.end(), index) != params_.open_fronts.end();
+    f.handle_kind = random_.uniform() < 0.7 ? "bar" : "knob";
+    articulate(f, hinge_left, wall_unit, y_back);
+    const int handle_part = part("handle", "handle of front " + std::to_string(index), handle_);
+    const TriangleMesh moving = movingPart(f, handle_part, y_back);
+    k_.mesh.append(moving, openMotion(f), -1);
+    // append() gave every face part -1; restore the parts of the moving faces.
+    std::copy(moving.face_part.begin(), moving.face_part.end(), k_.mesh.face_part.end() - long(moving.size()));
+    k_.fronts.push_back(f);
+  }
+
+  // How the front moves and where its handle sits: a drawer pulls out along -y with the handle
+  // near its top; a door turns about its hinge edge with the handle near the free edge.
+  static void articulate(Front& f, bool hinge_left, bool wall_unit, double y_back) {
+    const Eigen::Vector3d& lo = f.corners[0];
+    const Eigen::Vector3d& hi = f.corners[2];
+    const double y = lo.y();
+    if (f.cls == "drawer") {
       f.articulation = "prismatic";
       f.axis = -Eigen::Vector3d::UnitY();
       f.limits = {0, 0.45};
-      handle = {(x0 + x1) / 2, y - 0.03, z1 - std::min(0.05, (z1 - z0) / 3)};
-    } else {
-      f.articulation = "revolute";
-      // A positive angle about the axis swings the free edge out of the carcass (-y).
-      f.axis = Eigen::Vector3d(0, 0, hinge_left ? -1.0 : 1.0);
-      f.origin = {hinge_left ? x0 : x1, y_back, (z0 + z1) / 2};
-      f.limits = {0, 1.75};
-      handle = {hinge_left ? x1 - 0.04 : x0 + 0.04, y - 0.03, wall_unit ? z0 + 0.08 : z1 - 0.12};
+      f.handle = Eigen::Vector3d((lo.x() + hi.x()) / 2, y - 0.03, hi.z() - std::min(0.05, (hi.z() - lo.z()) / 3));
+      return;
     }
-    f.handle = handle;
-    // The moving part (front, handle, drawer body) as built closed, then moved when open.
+    f.articulation = "revolute";
+    // A positive angle about the axis swings the free edge out of the carcass (-y).
+    f.axis = Eigen::Vector3d(0, 0, hinge_left ? -1.0 : 1.0);
+    f.origin = {hinge_left ? lo.x() : hi.x(), y_back, (lo.z() + hi.z()) / 2};
+    f.limits = {0, 1.75};
+    f.handle = Eigen::Vector3d(hinge_left ? hi.x() - 0.04 : lo.x() + 0.04, y - 0.03, wall_unit ? lo.z() + 0.08 : hi.z() - 0.12);
+  }
+
+  // The parts that move with the front, as built closed: the panel, the handle (a bar on two
+  // posts, or a knob) and, for a drawer, its body.
+  static TriangleMesh movingPart(const Front& f, int handle_part, double y_back) {
+    const Eigen::Vector3d& lo = f.corners[0];
+    const Eigen::Vector3d& hi = f.corners[2];
+    const double y = lo.y(), w = hi.x() - lo.x(), h = hi.z() - lo.z(), cx = (lo.x() + hi.x()) / 2;
     TriangleMesh moving;
-    const int handle_part = part("handle", "handle of front " + std::to_string(k_.fronts.size()), handle_);
-    TriangleMesh panel = makeBox({x1 - x0, kFrontThickness, z1 - z0});
-    moving.append(panel, at({(x0 + x1) / 2, y + kFrontThickness / 2, (z0 + z1) / 2}), f.part);
-    if (bar) {
-      const bool horizontal = cls == "drawer";
+    moving.append(makeBox({w, kFrontThickness, h}), at({cx, y + kFrontThickness / 2, (lo.z() + hi.z()) / 2}), f.part);
+    const Eigen::Vector3d handle = *f.handle;
+    if (f.handle_kind == "bar") {
+      const bool horizontal = f.cls == "drawer";
       const Eigen::Vector3d size = horizontal ? Eigen::Vector3d(0.14, 0.012, 0.012) : Eigen::Vector3d(0.012, 0.012, 0.14);
       moving.append(makeBox(size), at(handle), handle_part);
-      for (double s : {-0.055, 0.055}) {  // the bar's two posts
+      for (double s : {-0.055, 0.055}) {
         const Eigen::Vector3d post = handle + (horizontal ? Eigen::Vector3d(s, 0.015, 0) : Eigen::Vector3d(0, 0.015, s));
         moving.append(makeBox({0.01, 0.03, 0.01}), at(post), handle_part);
       }
@@ -125,20 +143,22 @@ class Builder {
       knob.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();  // z -> -y
       moving.append(makeCylinder(0.015, 0.03, 12), knob, handle_part);
     }
-    if (cls == "drawer") {  // the drawer's body, seen when it is pulled out
+    if (f.cls == "drawer") {  // the body, seen when the drawer is pulled out
       const double depth = kCarcassDepth - 0.08;
-      moving.append(makeBox({x1 - x0 - 0.04, depth, 0.012}), at({(x0 + x1) / 2, y_back + depth / 2, z0 + 0.03}), f.part);
-      for (double side : {x0 + 0.026, x1 - 0.026})
-        moving.append(makeBox({0.012, depth, (z1 - z0) * 0.7}), at({side, y_back + depth / 2, z0 + (z1 - z0) * 0.38}), f.part);
+      moving.append(makeBox({w - 0.04, depth, 0.012}), at({cx, y_back + depth / 2, lo.z() + 0.03}), f.part);
+      for (double side : {lo.x() + 0.026, hi.x() - 0.026})
+        moving.append(makeBox({0.012, depth, h * 0.7}), at({side, y_back + depth / 2, lo.z() + h * 0.38}), f.part);
     }
+    return moving;
+  }
+
+  // Doors open by 70 degrees about their hinge, drawers by 30 cm.
+  static Eigen::Isometry3d openMotion(const Front& f) {
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    if (open && cls == "drawer") motion.translation() = f.axis * 0.30;
-    if (open && cls != "drawer")
-      motion = Eigen::Translation3d(f.origin) * Eigen::AngleAxisd(70 * M_PI / 180, f.axis) * Eigen::Translation3d(-f.origin);
-    k_.mesh.append(moving, motion, -1);
-    // append() gave every face part -1; restore the parts of the moving faces.
-    std::copy(moving.face_part.begin(), moving.face_part.end(), k_.mesh.face_part.end() - long(moving.size()));
-    k_.fronts.push_back(f);
+    if (!f.open) return motion;
+    if (f.cls == "drawer") motion.translation() = f.axis * 0.30;
+    else motion = Eigen::Translation3d(f.origin) * Eigen::AngleAxisd(70 * M_PI / 180, f.axis) * Eigen::Translation3d(-f.origin);
+    return motion;
   }
 
   void unitFronts(double x0, double x1, double z0, double z1, bool wall_unit) {
