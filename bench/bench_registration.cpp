@@ -2,6 +2,7 @@
 //
 //   build/bench/bench_registration [--section bunny|basin|colour|all] [--starts N] [--threads N]
 //                                  [--color-weight VOXELS_PER_CIELAB_UNIT] [--ours-only 1]
+//                                  [--basin-data bunny|fragment|both] [--pcl-voxel-factor F]
 //
 // bunny:  bun045 -> bun000 (34 degrees apart) from the identity start: RnDICP's whole pipeline
 //         (outlier removal, normals, reduction, initialisation, ICP) from the clouds as read, vs
@@ -160,14 +161,20 @@ std::vector<Method> basinMethods(const RegistrationParams& base, double pcl_leaf
 // reduced to twice the voxel RnDICP chooses (at RnDICP's own voxel a 100-start run of the three
 // PCL variants takes hours; the coarser input still resolves the 1 degree / 5 mm criterion) and
 // `pcl_max_distance`.
+struct BasinOptions {
+  bool ours_only = false;
+  std::string data = "both";
+  double pcl_voxel_factor = 2;
+};
+
 void basinOf(const std::string& name, const CloudData& aligned, const CloudData& target, int starts,
-             const RegistrationParams& base, double pcl_max_distance, bool ours_only) {
+             const RegistrationParams& base, double pcl_max_distance, const BasinOptions& options) {
   const double voxel = chooseVoxel(target, base);
-  std::vector<Method> methods = basinMethods(base, 2 * voxel, pcl_max_distance);
-  if (ours_only) methods.resize(2);
+  std::vector<Method> methods = basinMethods(base, options.pcl_voxel_factor * voxel, pcl_max_distance);
+  if (options.ours_only) methods.resize(2);
   std::printf("%s: %d starts per level, success = rotation < 1 deg and translation < 5 mm\n"
               "  (RnDICP's voxel %.4f m; PCL: voxel %.4f m, max correspondence distance %.3f m, 100 iterations)\n",
-              name.c_str(), starts, voxel, 2 * voxel, pcl_max_distance);
+              name.c_str(), starts, voxel, options.pcl_voxel_factor * voxel, pcl_max_distance);
   std::printf("  %-28s %8s %8s %8s %10s\n", "method", "30 deg", "60 deg", "90 deg", "s/trial");
   for (const Method& m : methods) {
     std::printf("  %-28s", m.name.c_str());
@@ -197,14 +204,18 @@ CloudData cropped(const CloudData& data, int axis, double from, double to) {
   return out;
 }
 
-void basinSection(int starts, const RegistrationParams& base, bool ours_only) {
-  const Pair bunny = bunnyPair();
-  CloudData aligned = bunny.source;
-  aligned.cloud = truth::transformed(bunny.source.cloud, bunny.truth);
-  basinOf(bunny.name, aligned, bunny.target, starts, base, 0.02, ours_only);
-  const CloudData fragment = readCloud(kData + "/real/open3d/fragment.pcd");
-  basinOf("fragment.pcd crops x 0-0.8 -> 0.2-1.0", cropped(fragment, 0, 0.0, 0.8), cropped(fragment, 0, 0.2, 1.0), starts,
-          base, 0.10, ours_only);
+void basinSection(int starts, const RegistrationParams& base, const BasinOptions& options) {
+  if (options.data != "fragment") {
+    const Pair bunny = bunnyPair();
+    CloudData aligned = bunny.source;
+    aligned.cloud = truth::transformed(bunny.source.cloud, bunny.truth);
+    basinOf(bunny.name, aligned, bunny.target, starts, base, 0.02, options);
+  }
+  if (options.data != "bunny") {
+    const CloudData fragment = readCloud(kData + "/real/open3d/fragment.pcd");
+    basinOf("fragment.pcd crops x 0-0.8 -> 0.2-1.0", cropped(fragment, 0, 0.0, 0.8), cropped(fragment, 0, 0.2, 1.0), starts,
+            base, 0.10, options);
+  }
 }
 
 // The largest plane of `data` (WRANSAC, 5 mm band), its points projected onto it with their
@@ -276,18 +287,20 @@ void colourSection(int starts, const RegistrationParams& base) {
 int main(int argc, char** argv) {
   std::string section = "all";
   int starts = 100;
-  bool ours_only = false;
+  BasinOptions basin;
   RegistrationParams base;
   base.threads = 2;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--section")) section = argv[i + 1];
     else if (!std::strcmp(argv[i], "--starts")) starts = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) base.threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--ours-only")) ours_only = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--ours-only")) basin.ours_only = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--basin-data")) basin.data = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--pcl-voxel-factor")) basin.pcl_voxel_factor = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--color-weight")) base.color_weight_in_voxels = std::atof(argv[i + 1]);
   }
   if (section == "all" || section == "bunny") bunnySection(base);
   if (section == "all" || section == "colour") colourSection(starts, base);
-  if (section == "all" || section == "basin") basinSection(starts, base, ours_only);
+  if (section == "all" || section == "basin") basinSection(starts, base, basin);
   return 0;
 }
