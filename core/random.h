@@ -2,6 +2,7 @@
 // Deterministic randomness: a small fast generator (SplitMix64) whose streams are derived from
 // one seed and an item number, so that parallel work gives the same results for the same seed
 // whatever the thread count.
+#include <cmath>
 #include <cstdint>
 
 namespace kitchenmap {
@@ -19,6 +20,11 @@ class Random {
   }
   // Uniform in [0, 1).
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+  // Standard normal (Box-Muller), from two uniform draws taken in a fixed order.
+  double gaussian() {
+    const double u1 = 1.0 - uniform(), u2 = uniform();  // u1 in (0, 1]
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
+  }
 
  private:
   std::uint64_t state_;

@@ -259,9 +259,20 @@ class Builder {
       m.append(makeBox({0.012, 0.03, h * 0.6}), at({r + 0.012, 0, h / 2}), 0);
       return m;
     }
-    if (cls == "bowl") return makeCylinder(between(random_, 0.035, 0.05), between(random_, 0.05, 0.07), 24, between(random_, 0.065, 0.09));
-    if (cls == "plate") return makeCylinder(between(random_, 0.1, 0.13), between(random_, 0.015, 0.025), 32);
-    if (cls == "can") return makeCylinder(between(random_, 0.03, 0.04), between(random_, 0.1, 0.13));
+    // Dimensions are drawn one statement each, last first: the order the shipped data was made
+    // with (the order of evaluating function arguments is unspecified).
+    if (cls == "bowl") {
+      const double top = between(random_, 0.065, 0.09), h = between(random_, 0.05, 0.07), r = between(random_, 0.035, 0.05);
+      return makeCylinder(r, h, 24, top);
+    }
+    if (cls == "plate") {
+      const double h = between(random_, 0.015, 0.025), r = between(random_, 0.1, 0.13);
+      return makeCylinder(r, h, 32);
+    }
+    if (cls == "can") {
+      const double h = between(random_, 0.1, 0.13), r = between(random_, 0.03, 0.04);
+      return makeCylinder(r, h);
+    }
     if (cls == "bottle") {
       const double r = between(random_, 0.03, 0.045), h = between(random_, 0.16, 0.22);
       TriangleMesh m = makeCylinder(r, h);
@@ -269,7 +280,8 @@ class Builder {
       m.append(makeCylinder(r * 0.35, 0.04), at({0, 0, h + 0.04}), 0);
       return m;
     }
-    const Eigen::Vector3d size(between(random_, 0.06, 0.2), between(random_, 0.04, 0.08), between(random_, 0.1, 0.25));
+    const double sz = between(random_, 0.1, 0.25), sy = between(random_, 0.04, 0.08), sx = between(random_, 0.06, 0.2);
+    const Eigen::Vector3d size(sx, sy, sz);
     TriangleMesh m = makeBox(size);
     for (Eigen::Vector3d& v : m.vertices) v.z() += size.z() / 2;
     return m;
@@ -307,8 +319,9 @@ class Builder {
       // A spot on the surface clear of the objects already there (a few tries, else skipped).
       std::optional<Eigen::Vector2d> spot;
       for (int attempt = 0; attempt < 30 && !spot; ++attempt) {
-        const Eigen::Vector2d c(between(random_, sb.min().x() + radius + 0.03, sb.max().x() - radius - 0.03),
-                                between(random_, sb.min().y() + radius + 0.03, sb.max().y() - radius - 0.12));
+        const double cy = between(random_, sb.min().y() + radius + 0.03, sb.max().y() - radius - 0.12);  // y first,
+        const double cx = between(random_, sb.min().x() + radius + 0.03, sb.max().x() - radius - 0.03);  // as made
+        const Eigen::Vector2d c(cx, cy);
         bool clear = true;
         for (const Eigen::Vector2d& p : placed) clear = clear && (p - c).norm() > radius + 0.15;
         if (clear) spot = c;

@@ -5,11 +5,10 @@
 
 #include "core/parallel.h"
 #include "core/random.h"
+#include "simulation/detail/draws.h"
 
 namespace kitchenmap::sim {
 namespace {
-
-double gaussian(Random& r) { return std::sqrt(-2 * std::log(1 - r.uniform())) * std::cos(2 * M_PI * r.uniform()); }
 
 // The ray of grid cell (column, row) in the sensor frame, unit length.
 Eigen::Vector3d rayDirection(const SensorParams& p, int column, int row) {
@@ -92,7 +91,7 @@ SimulatedView simulateView(const Raycaster& caster, const Kitchen& kitchen, cons
       range = 0.3 + random.uniform() * (p.max_range - 0.3);
       label = -1;
     }
-    range += (p.noise_base + p.noise_quadratic * range * range) * gaussian(random);
+    range += (p.noise_base + p.noise_quadratic * range * range) * random.gaussian();
     out.cloud.push_back(makePoint(r.direction * range, colour, p.color));
     out.labels.push_back(label);
   }
@@ -103,7 +102,7 @@ SimulatedView simulateView(const Raycaster& caster, const Kitchen& kitchen, cons
     const Eigen::Vector3d anchor = out.cloud[std::size_t(clusters.uniform() * double(surface_points))].getVector3fMap().cast<double>();
     const Eigen::Vector3d centre = anchor - anchor.normalized() * p.cluster_offset;
     for (int k = 0; k < p.cluster_points; ++k) {
-      const Eigen::Vector3d offset(gaussian(clusters), gaussian(clusters), gaussian(clusters));
+      const Eigen::Vector3d offset = kitchenmap::detail::gaussianVector(clusters);
       out.cloud.push_back(makePoint(centre + offset * (p.cluster_radius / 2), {128, 128, 128}, p.color));
       out.labels.push_back(-1);
     }

@@ -76,8 +76,9 @@ std::vector<Eigen::Isometry3d> sensorPath(const Kitchen& kitchen, int views, std
     pose.linear().col(0) = right;
     pose.linear().col(1) = forward.cross(right);
     pose.linear().col(2) = forward;
-    pose.translation() = Eigen::Vector3d(x0 + s * (x1 - x0), kitchen.cabinet_front_y - 2.0 - 0.2 * random.uniform(),
-                                         1.2 + 0.4 * random.uniform());
+    const double height = 1.2 + 0.4 * random.uniform();  // drawn before the distance, as the data was made
+    const double farther = 0.2 * random.uniform();
+    pose.translation() = Eigen::Vector3d(x0 + s * (x1 - x0), kitchen.cabinet_front_y - 2.0 - farther, height);
     poses.push_back(pose);
   }
   return poses;

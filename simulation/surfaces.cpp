@@ -5,15 +5,10 @@
 
 #include "core/knn.h"
 #include "core/statistics.h"
+#include "simulation/detail/draws.h"
 
 namespace kitchenmap {
 namespace {
-
-double gaussian(Random& r) {
-  // Box-Muller; u1 in (0, 1].
-  const double u1 = 1.0 - r.uniform(), u2 = r.uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * M_PI * u2);
-}
 
 class PlanePatch : public AnalyticSurface {
  public:
@@ -97,13 +92,13 @@ SampledSurface sampleSurface(const AnalyticSurface& surface, const SurfaceSampli
     hi = hi.cwiseMax(p);
     const bool in_hole = std::any_of(out.hole_centres.begin(), out.hole_centres.end(),
                                      [&](const Eigen::Vector3d& c) { return (p - c).norm() < s.hole_diameter / 2; });
-    if (!in_hole) out.cloud.push_back(toPoint(p + s.noise_stddev * gaussian(r) * n));
+    if (!in_hole) out.cloud.push_back(toPoint(p + s.noise_stddev * r.gaussian() * n));
   }
   out.surface_points = out.cloud.size();
   const std::size_t sparse = static_cast<std::size_t>(s.sparse_outliers * double(out.surface_points));
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.05);
   for (std::size_t i = 0; i < sparse; ++i) {
-    const Eigen::Vector3d u(r.uniform(), r.uniform(), r.uniform());
+    const Eigen::Vector3d u = detail::uniformVector(r);
     out.cloud.push_back(toPoint(lo - margin + u.cwiseProduct(hi - lo + 2 * margin)));
   }
   // Clusters of about 20 points, each a few millimetres off the surface along its normal.
@@ -112,7 +107,7 @@ SampledSurface sampleSurface(const AnalyticSurface& surface, const SurfaceSampli
     surface.sample(r, p, n);
     const Eigen::Vector3d centre = p + s.cluster_offset * (r.uniform() < 0.5 ? -1.0 : 1.0) * n;
     for (int j = 0; j < 20 && done < clustered; ++j, ++done)
-      out.cloud.push_back(toPoint(centre + s.cluster_radius * Eigen::Vector3d(gaussian(r), gaussian(r), gaussian(r)) / 2));
+      out.cloud.push_back(toPoint(centre + s.cluster_radius * detail::gaussianVector(r) / 2));
   }
   out.cloud.width = static_cast<std::uint32_t>(out.cloud.size());
   out.cloud.height = 1;
