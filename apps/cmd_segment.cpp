@@ -24,11 +24,9 @@ struct SegmentOptions {
   CommonOptions common;
 };
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 nlohmann::json surfaceJson(const SupportSurface& s, const std::string& id, const char* cls) {
   nlohmann::json polygon = nlohmann::json::array();
-  for (const auto& p : s.polygon) polygon.push_back(vec(p));
+  for (const auto& p : s.polygon) polygon.push_back(vectorToJson(p));
   return {{"id", id}, {"class", cls}, {"kind", std::string(cls) == "table" ? "table" : "shelf"}, {"height", s.height},
           {"polygon", polygon}, {"plane", {s.plane[0], s.plane[1], s.plane[2], s.plane[3]}}, {"area", s.area}};
 }
@@ -57,8 +55,8 @@ nlohmann::json objectJson(const ObjectCandidate& c, std::size_t k, const std::ve
   const Eigen::Vector3d up = tables[c.surface].plane.head<3>();
   pose.translation() = c.centroid - up * (up.dot(c.centroid) + tables[c.surface].plane[3]);
   return {{"id", "o" + std::to_string(k)}, {"class", "unknown"}, {"confidence", 0.0},
-          {"ranking", nlohmann::json::array()}, {"centroid", vec(c.centroid)},
-          {"bbox", {{"min", vec(c.bbox.min())}, {"max", vec(c.bbox.max())}}}, {"pose", poseToJson(pose)},
+          {"ranking", nlohmann::json::array()}, {"centroid", vectorToJson(c.centroid)},
+          {"bbox", {{"min", vectorToJson(c.bbox.min())}, {"max", vectorToJson(c.bbox.max())}}}, {"pose", poseToJson(pose)},
           {"on", "f" + std::to_string(c.surface)}, {"points", c.points.size()}};
 }
 
@@ -81,11 +79,11 @@ nlohmann::json segmentsDocument(const CloudData& data, const std::vector<Support
   const SupportParams& sp = o.support;
   return {{"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
           {"provenance", {{"version", "0.1.0"}, {"created", utcNow()}, {"seed", o.common.seed}, {"session", o.cloud},
-                          {"config", {{"tabletop", o.tabletop}, {"up", vec(sp.up)}, {"min_table_height", sp.min_table_height},
+                          {"config", {{"tabletop", o.tabletop}, {"up", vectorToJson(sp.up)}, {"min_table_height", sp.min_table_height},
                                       {"max_table_height", sp.max_table_height}, {"min_area", sp.min_area}}}}},
           {"ground_plane", ground ? nlohmann::json({(*ground)[0], (*ground)[1], (*ground)[2], (*ground)[3]}) : nlohmann::json(nullptr)},
           {"scans", nlohmann::json::array()},
-          {"regions", {{{"id", "r0"}, {"class", "kitchen"}, {"bbox", {{"min", vec(bounds.min())}, {"max", vec(bounds.max())}}},
+          {"regions", {{{"id", "r0"}, {"class", "kitchen"}, {"bbox", {{"min", vectorToJson(bounds.min())}, {"max", vectorToJson(bounds.max())}}},
                         {"gateways", nlohmann::json::array()}, {"furniture", ids}, {"objects", object_ids}}}},
           {"gateways", nlohmann::json::array()},
           {"furniture", furniture},

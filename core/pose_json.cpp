@@ -37,8 +37,9 @@ Eigen::Isometry3d poseFromJson(const nlohmann::json& j, const std::string& where
 
 nlohmann::json poseToJson(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.rotation());
-  const Eigen::Vector3d t = pose.translation();
-  return {{"translation", {t.x(), t.y(), t.z()}}, {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
+  return {{"translation", vectorToJson(pose.translation())}, {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
+
+nlohmann::json vectorToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace kitchenmap

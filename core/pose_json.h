@@ -12,4 +12,7 @@ namespace kitchenmap {
 Eigen::Isometry3d poseFromJson(const nlohmann::json& j, const std::string& where);
 nlohmann::json poseToJson(const Eigen::Isometry3d& pose);
 
+// [x, y, z].
+nlohmann::json vectorToJson(const Eigen::Vector3d& v);
+
 }  // namespace kitchenmap

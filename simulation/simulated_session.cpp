@@ -18,29 +18,27 @@ namespace kitchenmap::sim {
 namespace fs = std::filesystem;
 namespace {
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 nlohmann::json frontJson(const Front& f) {
   nlohmann::json corners = nlohmann::json::array();
-  for (const auto& c : f.corners) corners.push_back(vec(c));
-  nlohmann::json j = {{"part", f.part}, {"class", f.cls}, {"corners", corners}, {"normal", vec(f.normal)},
+  for (const auto& c : f.corners) corners.push_back(vectorToJson(c));
+  nlohmann::json j = {{"part", f.part}, {"class", f.cls}, {"corners", corners}, {"normal", vectorToJson(f.normal)},
                       {"state", f.open ? "open" : "closed"},
-                      {"articulation", {{"type", f.articulation}, {"axis", vec(f.axis)}, {"limits", f.limits}}}};
-  if (f.articulation == "revolute") j["articulation"]["origin"] = vec(f.origin);
-  if (f.handle) j["handle"] = {{"position", vec(*f.handle)}, {"kind", f.handle_kind}};
+                      {"articulation", {{"type", f.articulation}, {"axis", vectorToJson(f.axis)}, {"limits", f.limits}}}};
+  if (f.articulation == "revolute") j["articulation"]["origin"] = vectorToJson(f.origin);
+  if (f.handle) j["handle"] = {{"position", vectorToJson(*f.handle)}, {"kind", f.handle_kind}};
   return j;
 }
 
 nlohmann::json surfaceJson(const Surface& s) {
   nlohmann::json polygon = nlohmann::json::array();
-  for (const auto& p : s.polygon) polygon.push_back(vec(p));
+  for (const auto& p : s.polygon) polygon.push_back(vectorToJson(p));
   return {{"part", s.part}, {"class", s.cls}, {"kind", s.kind}, {"height", s.height}, {"polygon", polygon},
           {"plane", {0, 0, 1, -s.height}}};
 }
 
 nlohmann::json objectJson(const PlacedObject& o) {
   return {{"part", o.part}, {"class", o.cls}, {"pose", poseToJson(o.pose)}, {"on", o.on},
-          {"centroid", vec(o.bbox.center())}, {"bbox", {{"min", vec(o.bbox.min())}, {"max", vec(o.bbox.max())}}}};
+          {"centroid", vectorToJson(o.bbox.center())}, {"bbox", {{"min", vectorToJson(o.bbox.min())}, {"max", vectorToJson(o.bbox.max())}}}};
 }
 
 std::string scanName(std::size_t i, const char* extension) {
@@ -96,7 +94,7 @@ nlohmann::json groundTruthJson(const Kitchen& kitchen, const std::vector<std::st
     scans.push_back({{"file", files[i]}, {"pose", poseToJson(poses[i])}, {"state", states[i]}});
   return {{"format", "kitchenmap-ground-truth/1"}, {"units", "m"}, {"frame", "world"},
           {"ground_plane", {0, 0, 1, 0}},
-          {"room", {{"min", vec(kitchen.room.min())}, {"max", vec(kitchen.room.max())}}},
+          {"room", {{"min", vectorToJson(kitchen.room.min())}, {"max", vectorToJson(kitchen.room.max())}}},
           {"parts", parts}, {"fronts", fronts}, {"tables", tables}, {"shelves", shelves}, {"objects", objects},
           {"scans", scans}};
 }
