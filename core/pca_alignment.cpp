@@ -50,7 +50,12 @@ double overlapShare(const Cloud& source, const Eigen::Matrix4d& t, const KnnInde
 
 double medianPointSpacing(const Cloud& cloud, std::size_t samples) {
   if (cloud.size() < 2) return 0.0;
-  const KnnIndex index(cloud);
+  return medianPointSpacing(KnnIndex(cloud), samples);
+}
+
+double medianPointSpacing(const KnnIndex& index, std::size_t samples) {
+  const Cloud& cloud = index.cloud();
+  if (cloud.size() < 2) return 0.0;
   const std::size_t stride = std::max<std::size_t>(1, cloud.size() / std::max<std::size_t>(1, samples));
   std::vector<float> spacing;
   for (std::size_t i = 0; i < cloud.size(); i += stride) {
@@ -66,7 +71,7 @@ PcaAlignmentResult alignByPca(const Cloud& source, const Cloud& target, const Pc
   if (source.empty() || target.empty()) return result;
   const PrincipalFrame s = principalFrame(source), t = principalFrame(target);
   const KnnIndex target_index(target);
-  result.overlap_distance = params.overlap_distance > 0 ? params.overlap_distance : 3.0 * medianPointSpacing(target);
+  result.overlap_distance = params.overlap_distance > 0 ? params.overlap_distance : 3.0 * medianPointSpacing(target_index);
   result.overlap = -1;
   // Flipping two axes at a time keeps the rotation proper: four hypotheses.
   for (int flips = 0; flips < 4; ++flips) {

@@ -35,5 +35,7 @@ double overlapShare(const Cloud& source, const Eigen::Matrix4d& source_to_target
 
 // Median distance from a point to its nearest other point, over up to `samples` points.
 double medianPointSpacing(const Cloud& cloud, std::size_t samples = 1000);
+// The same over an index already built (of index.cloud()).
+double medianPointSpacing(const KnnIndex& index, std::size_t samples = 1000);
 
 }  // namespace kitchenmap

@@ -18,6 +18,7 @@ struct PreparedCloud {
   Cloud data;      // the feature points plus an even subset: what drives the iteration
   Cloud coarse;    // a coarser reduction for the global alignment's descriptors
   double voxel = 0;
+  double coarse_spacing = 0;        // median point spacing of `coarse`
   bool color = false;
   std::unique_ptr<KnnIndex> index;  // over `points`
 };
@@ -45,7 +46,8 @@ std::vector<std::uint32_t> evenSubset(const Cloud& cloud, double cell) {
 
 // Step 5: the points of high curvature (at most max_feature_share of the budget, highest
 // first) and an even subset for the rest, so that flat regions still constrain the pose.
-Cloud selectDataPoints(const Cloud& points, const RegistrationParams& params) {
+Cloud selectDataPoints(const KnnIndex& index, const RegistrationParams& params) {
+  const Cloud& points = index.cloud();
   if (points.size() <= params.data_points) return points;
   const EdgeResult edges = findEdgePoints(points, EdgeParams{params.feature_stddev});
   std::vector<std::uint32_t> features;
@@ -60,7 +62,7 @@ Cloud selectDataPoints(const Cloud& points, const RegistrationParams& params) {
   // Points on a surface grow with the inverse square of the cell.
   const std::size_t even_budget = std::max<std::size_t>(1, params.data_points - features.size());
   const double voxel_area = double(points.size()) / double(even_budget);
-  std::vector<std::uint32_t> even = evenSubset(points, std::sqrt(voxel_area) * medianPointSpacing(points));
+  std::vector<std::uint32_t> even = evenSubset(points, std::sqrt(voxel_area) * medianPointSpacing(index));
   std::vector<char> take(points.size(), 0);
   for (std::uint32_t i : features) take[i] = 1;
   for (std::uint32_t i : even) take[i] = 1;
@@ -164,7 +166,7 @@ Start globalStart(const PreparedCloud& source, const PreparedCloud& target, cons
   GlobalAlignmentParams g = params.global;
   g.seed = params.seed;
   g.threads = params.threads;
-  g.spacing = std::max(medianPointSpacing(source.coarse), medianPointSpacing(target.coarse));
+  g.spacing = std::max(source.coarse_spacing, target.coarse_spacing);
   const GlobalAlignmentResult r = alignByFeatures(source.coarse, target.coarse, g);
   if (!r.found) return {Eigen::Matrix4d::Identity(), -1.0, "global"};
   return {r.transform, overlapOf(source, target, r.transform, distance), "global"};
@@ -268,11 +270,12 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   normals.viewpoint = viewpoint;
   normals.threads = params.threads;
   estimateNormals(prepared->points, normals);
-  prepared->data = selectDataPoints(prepared->points, params);
+  prepared->index = std::make_unique<KnnIndex>(prepared->points, params.threads);
+  prepared->data = selectDataPoints(*prepared->index, params);
   const double coarse_voxel =
       voxel * std::max(1.0, std::sqrt(double(prepared->points.size()) / double(std::max<std::size_t>(1, params.global_points))));
   prepared->coarse = reduceToVoxelCentroids(fromCloud(prepared->points), VoxelParams{coarse_voxel}).cloud;
-  prepared->index = std::make_unique<KnnIndex>(prepared->points, params.threads);
+  prepared->coarse_spacing = medianPointSpacing(prepared->coarse);
   return prepared;
 }
 
