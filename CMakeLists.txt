@@ -36,12 +36,14 @@ set(KITCHENMAP_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shar
 set(KITCHENMAP_DATA "${CMAKE_SOURCE_DIR}/data")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_definitions(KITCHENMAP_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(registration)
 add_subdirectory(resampling)
 add_subdirectory(segmentation)
 add_subdirectory(simulation)
+add_subdirectory(semantic_map)
 add_subdirectory(apps)
 
 if(KITCHENMAP_BUILD_TESTS OR KITCHENMAP_BUILD_BENCH)

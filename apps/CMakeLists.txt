@@ -13,4 +13,4 @@ add_executable(kitchenmap
   registration_options.cpp
 )
 target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
-target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_segmentation kitchenmap_simulation CLI11::CLI11)
+target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_semantic_map kitchenmap_simulation CLI11::CLI11)

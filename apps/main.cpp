@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   using namespace kitchenmap;
   CLI::App app{"kitchenmap: semantic object maps of kitchens from 3D scans", "kitchenmap"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "kitchenmap 0.1.0");
+  app.set_version_flag("--version", "kitchenmap " KITCHENMAP_VERSION);
   // One config file for all subcommands: a TOML/INI section per subcommand ([filter] k = 30).
   // Fallthrough lets `kitchenmap filter --config FILE` reach the root app's --config.
   app.set_config("--config", "", "Read option values from a TOML/INI file, one [section] per subcommand");

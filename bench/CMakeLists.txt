@@ -17,3 +17,7 @@ target_link_libraries(bench_registration PRIVATE kitchenmap_registration kitchen
 add_executable(bench_merge bench_merge.cpp)
 target_compile_definitions(bench_merge PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
 target_link_libraries(bench_merge PRIVATE kitchenmap_registration kitchenmap_simulation kitchenmap_ground_truth)
+
+add_executable(bench_segmentation bench_segmentation.cpp)
+target_link_libraries(bench_segmentation PRIVATE kitchenmap_semantic_map kitchenmap_registration kitchenmap_simulation
+  pcl_segmentation pcl_sample_consensus)

@@ -45,4 +45,17 @@ struct WeightedPlaneFit {
 WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,
                                         const WeightedRansacParams& params, Random& random);
 
+struct WeightedLineFit {
+  bool ok = false;                        // false: fewer than 2 distinct points
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();       // the inliers' weighted centroid
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // unit
+  std::vector<std::uint32_t> inliers;     // positions in the input arrays
+  int iterations = 0;
+};
+
+// The same search for a 3D line (two-point samples, distance to the line), the best hypothesis
+// refined by weighted PCA of its inliers (main axis through their centroid).
+WeightedLineFit fitLineWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,
+                                      const WeightedRansacParams& params, Random& random);
+
 }  // namespace kitchenmap

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/normals.h"
 #include "core/cloud_io.h"
 #include "core/pose_json.h"
 #include "core/progress.h"
@@ -117,43 +118,77 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
   return m;
 }
 
-CloudData fuse(const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& scans, double voxel,
-               bool color) {
-  Cloud all;
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    if (scans[i].status != RegistrationStatus::Ok) continue;
-    const Eigen::Matrix3f r = scans[i].pose.linear().cast<float>();
-    const Eigen::Vector3f t = scans[i].pose.translation().cast<float>();
-    for (Point p : reducedPoints(*prepared[i])) {
-      p.getVector3fMap() = r * p.getVector3fMap() + t;
-      p.getNormalVector3fMap() = r * p.getNormalVector3fMap();
-      all.push_back(p);
-    }
+// A scan as the model sees it: outliers removed, moved into the model frame and reduced to the
+// model's voxels, each point's normal field holding the unit direction to its sensor (for
+// orienting the model's normals once the scans are fused).
+CloudData scanInModel(const MergedScan& scan, const MergeParams& params) {
+  CloudData data = removeOutliers(loadScan(scan.entry).data, params.registration);
+  const Eigen::Matrix3f r = scan.pose.linear().cast<float>();
+  const Eigen::Vector3f t = scan.pose.translation().cast<float>();
+  for (Point& p : data.cloud) {
+    p.getNormalVector3fMap() = -p.getVector3fMap().normalized();  // the sensor sits at the scan's origin
+    p.getVector3fMap() = r * p.getVector3fMap() + t;
+    p.getNormalVector3fMap() = r * p.getNormalVector3fMap();
   }
+  data.fields.normals = true;
+  return reduceToVoxelCentroids(data, VoxelParams{params.model_voxel});
+}
+
+// Normals and curvature of the fused model over `radius` (noisy scans need a wider
+// neighbourhood than one scan's own points give), each turned towards the sensors that saw it.
+void estimateModelNormals(Cloud& model, double radius, int threads) {
+  std::vector<Eigen::Vector3f> towards_sensors(model.size());
+  for (std::size_t i = 0; i < model.size(); ++i) towards_sensors[i] = model[i].getNormalVector3fMap();
+  NormalParams normals;
+  normals.radius = radius;
+  normals.threads = threads;
+  estimateNormals(model, normals);
+  for (std::size_t i = 0; i < model.size(); ++i)
+    if (model[i].getNormalVector3fMap().dot(towards_sensors[i]) < 0) {
+      model[i].getNormalVector3fMap() *= -1;
+    }
+}
+
+// The registered scans of one state fused into one cloud on the model's voxel grid (each scan
+// already reduced on the same grid, so a voxel seen by several scans averages them).
+std::optional<CloudData> fuseState(const std::vector<MergedScan>& scans, FrontState state, const MergeParams& params,
+                                   Progress& progress) {
+  Cloud all;
+  bool any = false, color = true;
+  for (const MergedScan& scan : scans) {
+    if (scan.status != RegistrationStatus::Ok || scan.entry.state != state) continue;
+    const CloudData part = scanInModel(scan, params);
+    color = color && part.fields.color;
+    all += part.cloud;
+    any = true;
+    progress.advance();
+  }
+  if (!any) return std::nullopt;
   CloudData data = fromCloud(all);
   data.fields.color = color;
   data.fields.normals = true;
+  data = reduceToVoxelCentroids(data, VoxelParams{params.model_voxel});
+  estimateModelNormals(data.cloud, params.model_normal_radius, params.registration.threads);
   data.fields.curvature = true;
-  return reduceToVoxelCentroids(data, VoxelParams{voxel});
+  return data;
 }
 
-}  // namespace
+bool everyPoseKnown(const Session& session) {
+  return std::all_of(session.scans.begin(), session.scans.end(), [](const ScanEntry& e) { return e.sensor_pose.has_value(); });
+}
 
-MergeResult mergeSession(const Session& session, const MergeParams& params) {
-  MergeResult result;
+// Registration and the pose graph: every scan's pose and status.
+void registerScans(const Session& session, const MergeParams& params, MergeResult& result) {
   const std::size_t n = session.scans.size();
-  if (n == 0) return result;
   std::vector<PreparedCloudPtr> prepared(n);
   std::vector<Eigen::Isometry3d> poses(n, Eigen::Isometry3d::Identity());
   std::vector<PoseGraphEdge> edges;
   std::vector<PosePrior> priors;
-  bool color = true;
   Progress progress("merge", n);
   for (std::size_t i = 0; i < n; ++i) {
     const Scan scan = loadScan(session.scans[i]);
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
     prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
-    color = color && scan.data.fields.color;
     if (const auto& sensor_pose = session.scans[i].sensor_pose) priors.push_back({i, *sensor_pose, params.prior_weight});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
                                   : placeScan(session, i, prepared, result.scans, params, poses, edges));
@@ -163,14 +198,42 @@ MergeResult mergeSession(const Session& session, const MergeParams& params) {
   for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
   result.edges = edges.size();
   result.world_frame = !priors.empty();
-  const double model_voxel = params.model_voxel > 0 ? params.model_voxel : result.voxel;
-  result.model = fuse(prepared, result.scans, model_voxel, color);
+}
+
+// Every scan at its sensor pose, as given.
+void trustSensorPoses(const Session& session, MergeResult& result) {
+  for (const ScanEntry& entry : session.scans) {
+    MergedScan m;
+    m.entry = entry;
+    m.pose = *entry.sensor_pose;
+    m.status = RegistrationStatus::Ok;
+    m.fitness = 1;
+    result.scans.push_back(m);
+  }
+  result.world_frame = true;
+}
+
+}  // namespace
+
+MergeResult mergeSession(const Session& session, const MergeParams& params) {
+  MergeResult result;
+  const std::size_t n = session.scans.size();
+  if (n == 0) return result;
+  if (params.trust_poses && everyPoseKnown(session))
+    trustSensorPoses(session, result);
+  else
+    registerScans(session, params, result);
+  Progress fusing("fuse", n);
+  std::optional<CloudData> closed = fuseState(result.scans, FrontState::Closed, params, fusing);
+  result.open_model = fuseState(result.scans, FrontState::Open, params, fusing);
+  if (closed) result.model = std::move(*closed);
   return result;
 }
 
 void writeMerge(const std::string& out_dir, const MergeResult& result) {
   ensureDirectory(out_dir);
   writeCloud((fs::path(out_dir) / "model.pcd").string(), result.model);
+  if (result.open_model) writeCloud((fs::path(out_dir) / "model_open.pcd").string(), *result.open_model);
   nlohmann::json scans = nlohmann::json::array();
   for (const MergedScan& s : result.scans)
     scans.push_back({{"file", s.entry.file}, {"pose", poseToJson(s.pose)}, {"status", statusName(s.status)},

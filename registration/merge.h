@@ -2,8 +2,9 @@
 // Multi-view registration of a session (formats.md section 1) into one model: every scan is
 // registered against up to `neighbours` scans before it (with the sensor poses as starts where
 // known) and against up to `loop_closures` earlier scans it overlaps once placed; the poses are
-// refined jointly by a pose graph, and the scans whose registration succeeded are fused into one
-// cloud. Registrations per scan are bounded, so the cost grows linearly with the scans.
+// refined jointly by a pose graph, and the scans whose registration succeeded are fused, at full
+// resolution and per front state, into one cloud each. Registrations per scan are bounded, so the cost grows linearly with the scans.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,11 @@ struct MergeParams {
   int neighbours = 3;           // scans before each one it is registered against
   int loop_closures = 2;        // earlier scans beyond the neighbours it is also registered against
   double min_start_overlap = 0.1;  // once a scan is placed, skip scans it overlaps less
-  double model_voxel = 0;       // metres, the fused model's voxel; 0: the registration voxel
+  double model_voxel = 0.005;   // metres: the fused model's voxel (environment modelling works on it)
+  double model_normal_radius = 0.03;  // metres: neighbourhood of the model's normals and curvature
   double prior_weight = 0.01;   // weight of a known sensor pose against a registration edge (1)
   PoseGraphParams pose_graph;
+  bool trust_poses = false;     // when every scan has a sensor pose: use them as they are, no registration
 };
 
 struct MergedScan {
@@ -33,16 +36,20 @@ struct MergedScan {
 };
 
 struct MergeResult {
-  CloudData model;                // xyz, colour where every merged scan has it, normals, curvature
+  // The registered scans of state closed (formats.md section 1) fused at full resolution: xyz,
+  // colour where every merged scan has it, normals, curvature. Empty when none is closed.
+  CloudData model;
+  std::optional<CloudData> open_model;  // the same for the scans of state open, when there are any
   std::vector<MergedScan> scans;  // in session order
   std::size_t edges = 0;          // registrations in the pose graph
-  double voxel = 0;               // the registration voxel
+  double voxel = 0;               // the registration voxel (0 when the poses were trusted)
   bool world_frame = false;       // true: poses in the sensor poses' world frame; false: scan 0's frame
 };
 
 MergeResult mergeSession(const Session& session, const MergeParams& params);
 
-// OUT_DIR/model.pcd and OUT_DIR/poses.json (formats.md section 2), each written atomically.
+// OUT_DIR/model.pcd and OUT_DIR/poses.json (formats.md section 2), plus OUT_DIR/model_open.pcd
+// when the session has scans of state open; each written atomically.
 void writeMerge(const std::string& out_dir, const MergeResult& result);
 
 }  // namespace kitchenmap

@@ -72,13 +72,6 @@ Cloud selectDataPoints(const KnnIndex& index, const RegistrationParams& params) 
   return data;
 }
 
-CloudData removeOutliers(const CloudData& data, const RegistrationParams& params) {
-  if (!params.remove_outliers) return data;
-  OutlierRemovalParams p = params.outliers;
-  p.threads = params.threads;
-  return selectPoints(data, findStatisticalOutliers(data.cloud, p).inlier);
-}
-
 IcpComponents makeComponents(const RegistrationParams& params, double voxel, bool color) {
   IcpComponents c;
   if (params.correspondence == CorrespondenceKind::Feature) {
@@ -240,6 +233,13 @@ RegistrationResult registerWithoutPose(const PreparedCloud& source, const Prepar
 
 }  // namespace
 
+CloudData removeOutliers(const CloudData& data, const RegistrationParams& params) {
+  if (!params.remove_outliers) return data;
+  OutlierRemovalParams p = params.outliers;
+  p.threads = params.threads;
+  return selectPoints(data, findStatisticalOutliers(data.cloud, p).inlier);
+}
+
 const char* statusName(RegistrationStatus status) {
   switch (status) {
     case RegistrationStatus::Ok: return "ok";
@@ -278,8 +278,6 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   prepared->coarse_spacing = medianPointSpacing(prepared->coarse);
   return prepared;
 }
-
-const Cloud& reducedPoints(const PreparedCloud& prepared) { return prepared.points; }
 
 double overlapAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target,
                  const RegistrationParams& params) {

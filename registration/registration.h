@@ -86,13 +86,14 @@ struct RegistrationResult {
 struct PreparedCloud;
 using PreparedCloudPtr = std::shared_ptr<const PreparedCloud>;
 
+// Step 1: statistical outlier removal with params.outliers (none when remove_outliers is off).
+CloudData removeOutliers(const CloudData& data, const RegistrationParams& params);
+
 // The voxel for registering onto `target` (params.voxel, or the automatic choice).
 double chooseVoxel(const CloudData& target, const RegistrationParams& params);
 // `viewpoint`: the sensor origin in the cloud's frame, for orienting normals.
 PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const RegistrationParams& params,
                               const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
-// The reduced cloud with normals (what the model is made of).
-const Cloud& reducedPoints(const PreparedCloud& prepared);
 
 // The share of the source's reduced points that, moved by `source_to_target`, have a target
 // point within the inlier distance: a cheap test of whether registering is worth it.

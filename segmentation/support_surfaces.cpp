@@ -2,202 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "core/random.h"
 #include "core/weighted_ransac.h"
 
 namespace kitchenmap {
+
 namespace {
 
-constexpr std::size_t kMinPlanePoints = 50;
-
-struct PlaneBasis {
-  Eigen::Vector3d u, v;
-  explicit PlaneBasis(const Eigen::Vector3d& up) : u(up.unitOrthogonal()), v(up.cross(up.unitOrthogonal())) {}
-  Eigen::Vector2d project(const Eigen::Vector3d& p) const { return {u.dot(p), v.dot(p)}; }
-};
-
-Eigen::Vector3d position(const Cloud& cloud, std::uint32_t i) { return cloud[i].getVector3fMap().cast<double>(); }
-
-// The height (along up) around which most remaining candidates lie, and how many lie there.
-std::pair<double, std::size_t> densestHeight(const std::vector<double>& heights, const std::vector<std::uint32_t>& remaining,
-                                             double bin) {
-  std::map<long, std::size_t> counts;
-  for (std::uint32_t i : remaining) ++counts[long(std::floor(heights[i] / bin))];
-  long best_bin = 0;
-  std::size_t best = 0;
-  for (const auto& [b, n] : counts) {
-    const auto at = [&](long k) { const auto it = counts.find(k); return it == counts.end() ? std::size_t(0) : it->second; };
-    const std::size_t around = n + at(b - 1) + at(b + 1);
-    if (around > best) best = around, best_bin = b;
+// Whether another piece lies less than `spacing` above most of piece i (its points' projections).
+bool coveredFromAbove(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::size_t i, const Eigen::Vector3d& up,
+                      double spacing) {
+  const SupportSurface& s = pieces[i];
+  for (std::size_t j = 0; j < pieces.size(); ++j) {
+    const double rise = pieces[j].height - s.height;
+    if (j == i || rise <= 0.05 || rise > spacing) continue;
+    std::size_t under = 0, total = 0;
+    const std::size_t stride = std::max<std::size_t>(1, s.points.size() / 2000);
+    for (std::size_t k = 0; k < s.points.size(); k += stride, ++total)
+      under += insideOutline(pieces[j].polygon, up, cloud[s.points[k]].getVector3fMap().cast<double>());
+    if (total && under * 2 >= total) return true;
   }
-  return {(double(best_bin) + 0.5) * bin, best};
-}
-
-// Pieces of a plane's points that touch on a grid of `cell` (8-connected occupied cells).
-std::vector<std::vector<std::uint32_t>> connectedPieces(const Cloud& cloud, const std::vector<std::uint32_t>& points,
-                                                       const PlaneBasis& basis, double cell, std::vector<std::size_t>& cells) {
-  std::map<std::pair<long, long>, std::vector<std::uint32_t>> grid;
-  for (std::uint32_t i : points) {
-    const Eigen::Vector2d q = basis.project(position(cloud, i)) / cell;
-    grid[{long(std::floor(q.x())), long(std::floor(q.y()))}].push_back(i);
-  }
-  std::map<std::pair<long, long>, bool> seen;
-  std::vector<std::vector<std::uint32_t>> pieces;
-  cells.clear();
-  for (const auto& [key, members] : grid) {
-    if (seen[key]) continue;
-    std::vector<std::pair<long, long>> stack = {key};
-    seen[key] = true;
-    std::vector<std::uint32_t> piece;
-    std::size_t count = 0;
-    while (!stack.empty()) {
-      const auto c = stack.back();
-      stack.pop_back();
-      const auto& here = grid.at(c);
-      piece.insert(piece.end(), here.begin(), here.end());
-      ++count;
-      for (long dx = -1; dx <= 1; ++dx)
-        for (long dy = -1; dy <= 1; ++dy) {
-          const std::pair<long, long> n{c.first + dx, c.second + dy};
-          if (grid.count(n) && !seen[n]) seen[n] = true, stack.push_back(n);
-        }
-    }
-    std::sort(piece.begin(), piece.end());
-    pieces.push_back(std::move(piece));
-    cells.push_back(count);
-  }
-  return pieces;
-}
-
-struct PlaneFit {
-  bool ok = false;
-  Eigen::Vector4d plane;
-};
-
-PlaneFit fitHorizontalPlane(const Cloud& cloud, const std::vector<std::uint32_t>& window, const SupportParams& p,
-                            std::uint64_t round) {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<double> weights;
-  for (std::uint32_t i : window) {
-    points.push_back(position(cloud, i));
-    const float c = cloud[i].curvature;
-    weights.push_back(std::isfinite(c) ? std::clamp(1.0 - 3.0 * c, 0.05, 1.0) : 0.05);  // planar points weigh most
-  }
-  WeightedRansacParams w;
-  w.inlier_distance = p.inlier_distance;
-  w.max_iterations = 200;
-  Random random(p.seed, round);
-  const WeightedPlaneFit fit = fitPlaneWeightedRansac(points.data(), weights.data(), points.size(), w, random);
-  PlaneFit out;
-  if (!fit.ok) return out;
-  Eigen::Vector3d n = fit.normal.dot(p.up) < 0 ? -fit.normal : fit.normal;
-  if (n.dot(p.up) < std::cos(p.max_tilt_deg * M_PI / 180)) return out;
-  out.ok = true;
-  out.plane << n, -n.dot(fit.centroid);
-  return out;
-}
-
-// Every point of the cloud within `band` of the surface's plane and inside its outline, whatever
-// its normal (noisy or edge points of the surface included).
-std::vector<std::uint32_t> pointsOnSurface(const Cloud& cloud, const SupportSurface& s, double band) {
-  std::vector<std::uint32_t> on;
-  const Eigen::Vector3d n = s.plane.head<3>();
-  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d q = position(cloud, i);
-    if (std::abs(n.dot(q) + s.plane[3]) <= band && insideOutline(s.polygon, n, q)) on.push_back(i);
-  }
-  return on;
+  return false;
 }
 
 }  // namespace
 
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& p) {
-  const Eigen::Vector3d up = p.up.normalized();
-  std::vector<double> heights(cloud.size(), 0);
-  std::vector<std::uint32_t> remaining;
-  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    heights[i] = up.dot(position(cloud, i));
-    const Eigen::Vector3d n = cloud[i].getNormalVector3fMap().cast<double>();
-    if (n.allFinite() && std::abs(n.dot(up)) >= std::cos(p.max_tilt_deg * M_PI / 180)) remaining.push_back(i);
-  }
-  const PlaneBasis basis(up);
+  PlanePieceParams pieces = p.planes;
+  pieces.direction = p.up.normalized();
   std::vector<SupportSurface> surfaces;
-  for (int round = 0; round < p.max_planes && remaining.size() >= kMinPlanePoints; ++round) {
-    const auto [peak, count] = densestHeight(heights, remaining, p.inlier_distance);
-    if (count < kMinPlanePoints) break;
-    std::vector<std::uint32_t> window;
-    for (std::uint32_t i : remaining)
-      if (std::abs(heights[i] - peak) <= 2 * p.inlier_distance) window.push_back(i);
-    const PlaneFit fit = fitHorizontalPlane(cloud, window, p, std::uint64_t(round));
-    std::vector<std::uint32_t> on_plane, rest;
-    for (std::uint32_t i : remaining) {
-      const bool in = fit.ok ? std::abs(fit.plane.head<3>().dot(position(cloud, i)) + fit.plane[3]) <= p.inlier_distance
-                             : std::abs(heights[i] - peak) <= 2 * p.inlier_distance;
-      (in ? on_plane : rest).push_back(i);
-    }
-    remaining.swap(rest);
-    if (!fit.ok) continue;
-    std::vector<std::size_t> cells;
-    const auto pieces = connectedPieces(cloud, on_plane, basis, p.cell, cells);
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      const double area = double(cells[k]) * p.cell * p.cell;
-      if (area < p.min_area) continue;
-      SupportSurface s;
-      s.plane = fit.plane;
-      s.area = area;
-      s.points = pieces[k];
-      std::vector<Eigen::Vector3d> members;
-      for (std::uint32_t i : s.points) members.push_back(position(cloud, i));
-      s.polygon = outlineOnPlane(members, fit.plane.head<3>(), fit.plane[3]);
-      s.height = -fit.plane[3];
-      s.points = pointsOnSurface(cloud, s, p.inlier_distance);
-      surfaces.push_back(std::move(s));
-    }
+  for (PlanePiece& piece : findPlanePieces(cloud, pieces)) {
+    SupportSurface s;
+    s.plane = piece.plane;
+    s.height = -piece.plane[3];
+    s.area = piece.area;
+    s.points = std::move(piece.points);
+    s.polygon = std::move(piece.outline);
+    surfaces.push_back(std::move(s));
   }
-  std::stable_sort(surfaces.begin(), surfaces.end(), [](const auto& a, const auto& b) { return a.area > b.area; });
   return surfaces;
-}
-
-namespace {
-
-double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-}  // namespace
-
-std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
-                                            double offset) {
-  const PlaneBasis basis(up);
-  std::vector<Eigen::Vector2d> q;
-  for (const auto& p : points) q.push_back(basis.project(p));
-  std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  // Andrew's monotone chain: counter-clockwise in (u, v), which is counter-clockwise from above.
-  std::vector<Eigen::Vector2d> hull(2 * q.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
-    hull[k++] = q[i];
-  }
-  for (std::size_t i = q.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross2(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
-    hull[k++] = q[i];
-  }
-  hull.resize(k > 1 ? k - 1 : k);
-  std::vector<Eigen::Vector3d> outline;
-  for (const auto& h : hull) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
-  return outline;
-}
-
-bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up, const Eigen::Vector3d& p) {
-  if (outline.size() < 3) return false;
-  const PlaneBasis basis(up);
-  const Eigen::Vector2d q = basis.project(p);
-  for (std::size_t i = 0; i < outline.size(); ++i)
-    if (cross2(basis.project(outline[i]), basis.project(outline[(i + 1) % outline.size()]), q) < 0) return false;
-  return true;
 }
 
 Eigen::Vector3d dominantPlaneNormal(const Cloud& cloud, std::uint64_t seed) {
@@ -226,11 +70,15 @@ SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params
     scene.ground = pieces[*lowest].plane;
   }
   const double ground_level = scene.ground ? -(*scene.ground)[3] : 0.0;
-  for (SupportSurface& s : pieces) {
-    s.height = -s.plane[3] - ground_level;
-    if (std::abs(s.height) < params.inlier_distance) continue;  // the ground itself
+  for (SupportSurface& s : pieces) s.height = -s.plane[3] - ground_level;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    SupportSurface& s = pieces[i];
+    if (std::abs(s.height) < params.planes.inlier_distance) continue;  // the ground itself
     const bool table = s.height >= params.min_table_height && s.height <= params.max_table_height;
-    (table ? scene.tables : scene.others).push_back(std::move(s));
+    if (coveredFromAbove(cloud, pieces, i, params.up.normalized(), params.max_shelf_spacing))
+      scene.shelves.push_back(std::move(s));
+    else
+      (table ? scene.tables : scene.others).push_back(std::move(s));
   }
   return scene;
 }

@@ -21,11 +21,13 @@ struct FrontRecord {
   Eigen::Vector3d normal;
   std::string cls;
   std::string articulation;  // empty when the map does not say
+  bool seen = true;          // truth: enough of it was in the scans to be found
+  bool opened = false;       // truth: open in the session's open-state scans
 };
 
 Eigen::Vector3d vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
-std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side) {
+std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side, double min_visible_share = 0) {
   std::vector<FrontRecord> out;
   for (const auto& f : list) {
     const std::string cls = f.value("class", "");
@@ -36,6 +38,8 @@ std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side) {
     r.normal = vec3(front.at("normal")).normalized();
     r.cls = cls;
     if (f.contains("articulation") && f["articulation"].is_object()) r.articulation = f["articulation"].value("type", "");
+    r.seen = f.value("visible_share", 1.0) >= min_visible_share;
+    r.opened = f.value("open_in_state_open", false);
     out.push_back(r);
   }
   return out;
@@ -123,24 +127,48 @@ Eigen::Vector3d polygonCentroid(const nlohmann::json& polygon) {
   return polygon.empty() ? c : c / double(polygon.size());
 }
 
+// The true surfaces against the map's furniture of class `cls`: each matched by the nearest map
+// surface whose polygon centre lies within the distance (horizontally, or in 3D for stacked
+// shelf boards); the figures are recall, mean height error and the share with the right kind.
+struct SurfaceScores {
+  std::size_t truths = 0, matched = 0, same_kind = 0;
+  double height_error = 0;
+};
+
+SurfaceScores scoreSurfaces(const nlohmann::json& truths, const nlohmann::json& furniture, const std::string& cls,
+                            const Eigen::Isometry3d& t, double max_distance, bool in_3d) {
+  SurfaceScores s;
+  s.truths = truths.size();
+  for (const auto& g : truths) {
+    const Eigen::Vector3d gc = polygonCentroid(g.at("polygon"));
+    const nlohmann::json* best = nullptr;
+    double best_distance = max_distance;
+    for (const auto& f : furniture) {
+      if (f.value("class", "") != cls || !f.contains("polygon")) continue;
+      const Eigen::Vector3d offset = t * polygonCentroid(f["polygon"]) - gc;
+      const double d = in_3d ? offset.norm() : offset.head<2>().norm();
+      if (d <= best_distance) best_distance = d, best = &f;
+    }
+    if (!best) continue;
+    ++s.matched;
+    const Eigen::Vector3d mc = t * polygonCentroid((*best)["polygon"]);
+    s.height_error += std::abs(best->value("height", mc.z()) - g.at("height").get<double>());
+    s.same_kind += best->value("kind", "") == g.value("kind", "");
+  }
+  return s;
+}
+
 nlohmann::json scoreTables(const nlohmann::json& truth, const nlohmann::json& furniture, const Eigen::Isometry3d& t,
                            const EvaluationParams& p) {
-  std::size_t matched = 0;
-  double height_error = 0;
-  for (const auto& g : truth.at("tables")) {
-    const Eigen::Vector3d gc = polygonCentroid(g.at("polygon"));
-    std::optional<double> best;
-    double best_distance = p.max_table_distance;
-    for (const auto& f : furniture) {
-      if (f.value("class", "") != "table" || !f.contains("polygon")) continue;
-      const Eigen::Vector3d mc = t * polygonCentroid(f["polygon"]);
-      const double d = (mc - gc).head<2>().norm();
-      if (d <= best_distance) best_distance = d, best = std::abs(f.value("height", mc.z()) - g.at("height").get<double>());
-    }
-    if (best) ++matched, height_error += *best;
-  }
-  return {{"table_recall", share(matched, truth.at("tables").size())},
-          {"table_height_error", matched ? nlohmann::json(height_error / double(matched)) : nlohmann::json(nullptr)}};
+  const SurfaceScores tables = scoreSurfaces(truth.at("tables"), furniture, "table", t, p.max_table_distance, false);
+  const SurfaceScores shelves = scoreSurfaces(truth.value("shelves", nlohmann::json::array()), furniture, "shelf", t,
+                                              p.max_shelf_distance, true);
+  const auto mean = [](double sum, std::size_t n) { return n ? nlohmann::json(sum / double(n)) : nlohmann::json(nullptr); };
+  return {{"table_recall", share(tables.matched, tables.truths)},
+          {"table_height_error", mean(tables.height_error, tables.matched)},
+          {"table_kind_accuracy", share(tables.same_kind, tables.matched)},
+          {"shelf_recall", share(shelves.matched, shelves.truths)},
+          {"shelf_height_error", mean(shelves.height_error, shelves.matched)}};
 }
 
 nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& objects, const Eigen::Isometry3d& t,
@@ -192,7 +220,7 @@ nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& ma
   const nlohmann::json objects = map.value("objects", nlohmann::json::array());
   std::vector<FrontRecord> true_fronts, map_fronts;
   try {
-    true_fronts = readFronts(truth.at("fronts"), false);
+    true_fronts = readFronts(truth.at("fronts"), false, p.min_visible_share);
     map_fronts = readFronts(map["furniture"], true);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(map_name, std::string("malformed front: ") + e.what());
@@ -201,24 +229,35 @@ nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& ma
   const Eigen::Isometry3d t = aligned ? alignByFronts(true_fronts, map_fronts, p) : Eigen::Isometry3d::Identity();
   const std::vector<FrontRecord> placed = movedAll(map_fronts, t);
   const auto pairs = matchFronts(true_fronts, placed, p);
-  std::size_t same_class = 0, same_articulation = 0;
+  std::size_t same_class = 0, same_articulation = 0, matched_seen = 0, matched_opened = 0, same_opened_articulation = 0;
   double corner_error = 0;
   for (const auto& [ti, mi] : pairs) {
-    same_class += true_fronts[ti].cls == placed[mi].cls;
-    same_articulation += !placed[mi].articulation.empty() &&
-                         placed[mi].articulation == (true_fronts[ti].cls == "drawer" ? "prismatic" : "revolute");
-    for (int k = 0; k < 4; ++k) corner_error += (true_fronts[ti].corners[k] - placed[mi].corners[k]).norm() / 4;
+    const FrontRecord& truth_front = true_fronts[ti];
+    same_class += truth_front.cls == placed[mi].cls;
+    const bool articulation_right = !placed[mi].articulation.empty() &&
+                                    placed[mi].articulation == (truth_front.cls == "drawer" ? "prismatic" : "revolute");
+    same_articulation += articulation_right;
+    matched_seen += truth_front.seen;
+    matched_opened += truth_front.opened;
+    same_opened_articulation += truth_front.opened && articulation_right;
+    for (int k = 0; k < 4; ++k) corner_error += (truth_front.corners[k] - placed[mi].corners[k]).norm() / 4;
   }
+  const auto seen = std::count_if(true_fronts.begin(), true_fronts.end(), [](const FrontRecord& f) { return f.seen; });
+  const auto opened = std::count_if(true_fronts.begin(), true_fronts.end(), [](const FrontRecord& f) { return f.opened; });
   nlohmann::json scores = {
       {"format", "kitchenmap-evaluation/1"},
       {"aligned_from_fronts", aligned},
       {"fronts_true", true_fronts.size()},
       {"fronts_mapped", map_fronts.size()},
+      {"fronts_seen", seen},
+      {"fronts_opened", opened},
       {"fronts_matched", pairs.size()},
-      {"front_recall", share(pairs.size(), true_fronts.size())},
+      {"front_recall", share(matched_seen, std::size_t(seen))},
       {"front_precision", share(pairs.size(), map_fronts.size())},
       {"door_drawer_accuracy", share(same_class, pairs.size())},
       {"articulation_accuracy", share(same_articulation, pairs.size())},
+      {"opened_matched", matched_opened},
+      {"opened_articulation_accuracy", share(same_opened_articulation, matched_opened)},
       {"corner_error", pairs.empty() ? nlohmann::json(nullptr) : nlohmann::json(corner_error / double(pairs.size()))}};
   scores.update(scoreTables(truth, map["furniture"], t, p));
   scores.update(scoreObjects(truth, objects, t, p));

@@ -1,7 +1,8 @@
 #pragma once
 // Scores a semantic map (or a segments.json, formats.md section 2) against a simulator ground
-// truth (docs/ground_truth.md): fronts matched at in-plane rectangle IoU >= 0.5, door/drawer
-// and articulation accuracy, corner error, tables, objects (centroid within 5 cm) and, where the
+// truth (docs/ground_truth.md): fronts matched at in-plane rectangle IoU >= 0.5 (recall over the
+// fronts the scans saw at least half of), door/drawer and articulation accuracy (also over the
+// fronts the session opened), corner error, tables, objects (centroid within 5 cm) and, where the
 // map has scans, the registration error per scan. A map not in the world frame is aligned to it
 // first from its fronts.
 #include <nlohmann/json.hpp>
@@ -10,9 +11,11 @@ namespace kitchenmap::sim {
 
 struct EvaluationParams {
   double min_front_iou = 0.5;
+  double min_visible_share = 0.5;     // true fronts the scans saw less of do not count against recall
   double max_normal_angle_deg = 30;   // a map front must face the same way ...
   double max_plane_distance = 0.10;   // ... and lie this close to the true front's plane (m)
   double max_table_distance = 0.5;    // m between polygon centroids (horizontal)
+  double max_shelf_distance = 0.3;    // m between polygon centroids (horizontal) of a shelf board
   double max_object_distance = 0.05;  // m between centroids
 };
 

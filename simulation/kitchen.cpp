@@ -13,6 +13,7 @@ constexpr double kRoomDepth = 4.0;      // y extent; the back wall is at y = kRo
 constexpr double kCarcassDepth = 0.58;
 constexpr double kFrontThickness = 0.019;
 constexpr double kPlinth = 0.10;
+constexpr double kPanelThickness = 0.018;  // carcass sides, top, back
 constexpr double kCounterBottom = 0.87, kCounterTop = 0.90;
 constexpr double kWallCabinetBottom = 1.45, kWallCabinetTop = 2.15, kWallCabinetDepth = 0.35;
 
@@ -63,6 +64,17 @@ class Builder {
   // An axis-aligned box from its min and max corners.
   void box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int part_id, double yaw = 0) {
     k_.mesh.append(makeBox(hi - lo), at((lo + hi) / 2, yaw), part_id);
+  }
+
+  // A cabinet's carcass, open at the front (y = lo.y) where its fronts close it: two sides, a top,
+  // a back, and a solid bottom up to `floor_top` (the plinth of a base unit).
+  void carcass(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double floor_top, int part_id) {
+    const double t = kPanelThickness;
+    box(lo, {lo.x() + t, hi.y(), hi.z()}, part_id);
+    box({hi.x() - t, lo.y(), lo.z()}, hi, part_id);
+    box({lo.x() + t, lo.y(), hi.z() - t}, {hi.x() - t, hi.y(), hi.z()}, part_id);
+    box({lo.x() + t, lo.y(), lo.z()}, {hi.x() - t, hi.y(), floor_top}, part_id);
+    box({lo.x() + t, hi.y() - t, floor_top}, {hi.x() - t, hi.y(), hi.z() - t}, part_id);
   }
 
   void room() {
@@ -184,11 +196,11 @@ class Builder {
   }
 
   double baseCabinets() {
-    const int carcass = part("carcass", "base cabinets", carcass_);
+    const int carcass_part = part("carcass", "base cabinets", carcass_);
     const double x_start = 0.0;
     double x = x_start;
     for (double w : widths_) {
-      box({x, kRoomDepth - kCarcassDepth, 0}, {x + w, kRoomDepth, kCounterBottom}, carcass);
+      carcass({x, kRoomDepth - kCarcassDepth, 0}, {x + w, kRoomDepth, kCounterBottom}, kPlinth, carcass_part);
       unitFronts(x, x + w, kPlinth, kCounterBottom - 0.01, false);
       x += w;
     }
@@ -201,7 +213,8 @@ class Builder {
       const int upper = part("carcass", "wall cabinets", carcass_);
       double xw = x_start;
       for (double w : widths_) {
-        box({xw, kRoomDepth - kWallCabinetDepth, kWallCabinetBottom}, {xw + w, kRoomDepth, kWallCabinetTop}, upper);
+        carcass({xw, kRoomDepth - kWallCabinetDepth, kWallCabinetBottom}, {xw + w, kRoomDepth, kWallCabinetTop},
+                kWallCabinetBottom + kPanelThickness, upper);
         unitFronts(xw, xw + w, kWallCabinetBottom, kWallCabinetTop, true);
         xw += w;
       }

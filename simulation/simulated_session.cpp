@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +100,39 @@ nlohmann::json groundTruthJson(const Kitchen& kitchen, const std::vector<std::st
           {"scans", scans}};
 }
 
+// Which cells (2 cm) of each closed front's rectangle the closed-state scans saw.
+class FrontVisibility {
+ public:
+  explicit FrontVisibility(const Kitchen& kitchen) : kitchen_(kitchen), seen_(kitchen.fronts.size()) {
+    for (std::size_t f = 0; f < kitchen.fronts.size(); ++f) {
+      by_part_[kitchen.fronts[f].part] = f;
+      seen_[f].assign(std::size_t(columns(f)) * std::size_t(rows(f)), false);
+    }
+  }
+  void add(const SimulatedView& view, const Eigen::Isometry3d& pose) {
+    for (std::size_t i = 0; i < view.cloud.size(); ++i) {
+      const auto it = by_part_.find(view.labels[i]);
+      if (it == by_part_.end()) continue;
+      const Front& f = kitchen_.fronts[it->second];
+      const Eigen::Vector3d q = pose * view.cloud[i].getVector3fMap().cast<double>() - f.corners[0];
+      const int u = int(q.dot((f.corners[1] - f.corners[0]).normalized()) / kCell);
+      const int v = int(q.dot((f.corners[3] - f.corners[0]).normalized()) / kCell);
+      if (u >= 0 && v >= 0 && u < columns(it->second) && v < rows(it->second)) seen_[it->second][v * columns(it->second) + u] = true;
+    }
+  }
+  double share(std::size_t f) const {
+    return seen_[f].empty() ? 0 : double(std::count(seen_[f].begin(), seen_[f].end(), true)) / double(seen_[f].size());
+  }
+
+ private:
+  static constexpr double kCell = 0.02;
+  int columns(std::size_t f) const { return std::max(1, int((kitchen_.fronts[f].corners[1] - kitchen_.fronts[f].corners[0]).norm() / kCell)); }
+  int rows(std::size_t f) const { return std::max(1, int((kitchen_.fronts[f].corners[3] - kitchen_.fronts[f].corners[0]).norm() / kCell)); }
+  const Kitchen& kitchen_;
+  std::map<int, std::size_t> by_part_;
+  std::vector<std::vector<bool>> seen_;
+};
+
 SimulationSummary simulateSession(const SimulationParams& params, const std::string& out_dir) {
   const auto begin = std::chrono::steady_clock::now();
   ensureDirectory(out_dir);
@@ -112,6 +146,7 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
   nlohmann::json scans = nlohmann::json::array();
   SimulationSummary summary;
   Progress progress("simulate", path.size() * states.size());
+  FrontVisibility visibility(states[0]);
   for (std::size_t s = 0; s < states.size(); ++s) {
     const Raycaster caster(states[s].mesh);
     for (const Eigen::Isometry3d& pose : path) {
@@ -127,6 +162,7 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
       poses.push_back(pose);
       scans.push_back({{"file", files.back()}, {"sensor_pose", params.hide_poses ? nlohmann::json(nullptr) : poseToJson(pose)},
                        {"state", state}, {"labels", scanName(i, ".labels")}});
+      if (s == 0) visibility.add(view, pose);
       summary.points += view.cloud.size();
       progress.advance();
     }
@@ -137,6 +173,7 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
   nlohmann::json truth = groundTruthJson(states[0], files, poses, state_names);
   if (states.size() > 1)
     for (std::size_t f = 0; f < states[1].fronts.size(); ++f) truth["fronts"][f]["open_in_state_open"] = states[1].fronts[f].open;
+  for (std::size_t f = 0; f < states[0].fronts.size(); ++f) truth["fronts"][f]["visible_share"] = visibility.share(f);
   writeFileAtomically((fs::path(out_dir) / "ground_truth.json").string(), [&](std::ostream& o) { o << truth.dump(1) << '\n'; });
   writeFileAtomically((fs::path(out_dir) / "session.json").string(), [&](std::ostream& o) { o << session.dump(2) << '\n'; });
   summary.views = files.size();

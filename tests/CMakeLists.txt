@@ -20,6 +20,7 @@ add_executable(test_core
   core/test_pca_alignment.cpp
   core/test_session.cpp
   core/test_voxel_reduction.cpp
+  core/test_weighted_ransac.cpp
 )
 target_link_libraries(test_core PRIVATE kitchenmap_test_support GTest::gtest_main
   pcl_filters pcl_features pcl_kdtree pcl_search)
@@ -44,6 +45,7 @@ add_executable(test_simulation simulation/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE kitchenmap_test_support kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_simulation DISCOVERY_TIMEOUT 60)
 
-add_executable(test_segmentation segmentation/test_segmentation.cpp)
-target_link_libraries(test_segmentation PRIVATE kitchenmap_test_support kitchenmap_segmentation GTest::gtest_main)
+add_executable(test_segmentation segmentation/test_fronts.cpp segmentation/test_segmentation.cpp)
+target_link_libraries(test_segmentation PRIVATE kitchenmap_test_support kitchenmap_semantic_map kitchenmap_registration
+  kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_segmentation DISCOVERY_TIMEOUT 60)

@@ -129,14 +129,20 @@ TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
   EXPECT_TRUE(poses["scans"][1]["pose"].contains("quaternion_xyzw"));
 }
 
+// A small simulated session of three views along the cabinet row.
+void simulateThreeViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts) {
+  sim::SimulationParams simulation;
+  simulation.sensor.columns = columns;
+  simulation.sensor.rows = rows;
+  simulation.views = 3;
+  simulation.hide_poses = hide_poses;
+  simulation.kitchen.open_fronts = std::move(open_fronts);
+  sim::simulateSession(simulation, dir.path());
+}
+
 TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   test::ScratchDir dir;
-  sim::SimulationParams simulation;
-  simulation.sensor.columns = 320;
-  simulation.sensor.rows = 240;
-  simulation.views = 3;
-  simulation.hide_poses = true;
-  sim::simulateSession(simulation, dir.path());
+  simulateThreeViews(dir, 320, 240, true, {});
   const Session session = readSession(dir.path());
   const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
   const MergeResult r = mergeSession(session, MergeParams{});
@@ -149,6 +155,34 @@ TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
     EXPECT_LT(truth::rotationErrorDegrees(est, tru), 1.0) << i;
     EXPECT_LT(truth::translationError(est, tru), 0.05) << i;
   }
+}
+
+TEST(Merge, TrustedPosesFuseEachFrontStateIntoItsOwnModel) {
+  test::ScratchDir dir;
+  simulateThreeViews(dir, 160, 120, false, {0});
+  const Session session = readSession(dir.path());
+  MergeParams params;
+  params.trust_poses = true;
+  const MergeResult r = mergeSession(session, params);
+  ASSERT_EQ(r.scans.size(), 6u);
+  for (const MergedScan& s : r.scans) EXPECT_TRUE(s.pose.isApprox(*s.entry.sensor_pose));
+  EXPECT_EQ(r.edges, 0u);
+  ASSERT_TRUE(r.open_model.has_value());
+  EXPECT_GT(r.model.size(), 10000u);
+  EXPECT_GT(r.open_model->size(), 10000u);
+  // Normals face the sensors: from every point of the closed model, the first sensor is on the
+  // side its normal points to, for most points (the first scan's own points at least).
+  const Eigen::Vector3f sensor = session.scans[0].sensor_pose->translation().cast<float>();
+  std::size_t facing = 0, total = 0;
+  for (const Point& p : r.model.cloud) {
+    const Eigen::Vector3f to_sensor = sensor - p.getVector3fMap();
+    if (!p.getNormalVector3fMap().allFinite() || std::abs(p.getNormalVector3fMap().dot(to_sensor.normalized())) < 0.3) continue;
+    ++total;
+    facing += p.getNormalVector3fMap().dot(to_sensor) > 0;
+  }
+  EXPECT_GT(double(facing) / double(total), 0.9);
+  writeMerge(dir.file("out"), r);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("out/model_open.pcd")));
 }
 
 }  // namespace

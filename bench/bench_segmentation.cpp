@@ -1,0 +1,148 @@
+// Environment modelling on simulated kitchens, scored against their ground truth, and the plane
+// fit beside PCL's SACSegmentation on the same models.
+//
+//   build/bench/bench_segmentation [--seeds 20] [--views 8] [--threads 2]
+//
+// Seed k: a tilting laser when k is odd, else the 640x480 RGB-D camera (colourless when k is a
+// multiple of 4); 3-6 base units; fronts 0 and 2 opened in a second pass. Each session is fused at
+// its true poses (merge --trust-poses), modelled (segment --open), and scored by the simulator's
+// scorer (kitchenmap evaluate). The plane fits: one plane in the whole model, WRANSAC (unit
+// weights) against pcl::SACSegmentation (RANSAC), both with a 1.5 cm band, 99% confidence and at
+// most 1000 iterations.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "bench/timing.h"
+#include "core/random.h"
+#include "core/session.h"
+#include "core/weighted_ransac.h"
+#include "registration/merge.h"
+#include "semantic_map/map_document.h"
+#include "simulation/evaluate.h"
+#include "simulation/simulated_session.h"
+
+namespace {
+using namespace kitchenmap;
+namespace fs = std::filesystem;
+
+struct Totals {
+  double seen = 0, matched_seen = 0, matched = 0, mapped = 0, classes_right = 0, opened = 0, opened_right = 0;
+  double corner_sum = 0, table_error_sum = 0, seeds = 0;
+  void add(const nlohmann::json& s) {
+    const double matched_here = s["fronts_matched"].get<double>();
+    seen += s["fronts_seen"].get<double>();
+    matched_seen += s["front_recall"].get<double>() * s["fronts_seen"].get<double>();
+    matched += matched_here;
+    mapped += s["fronts_mapped"].get<double>();
+    classes_right += s["door_drawer_accuracy"].get<double>() * matched_here;
+    opened += s["opened_matched"].get<double>();
+    opened_right += s["opened_articulation_accuracy"].get<double>() * s["opened_matched"].get<double>();
+    if (!s["corner_error"].is_null()) corner_sum += s["corner_error"].get<double>() * matched_here;
+    table_error_sum += s.value("table_height_error", 0.0);
+    seeds += 1;
+  }
+  void print(const char* label) const {
+    std::printf("  %-8s seeds %2.0f  front recall %.3f (%3.0f/%3.0f seen)  precision %.3f (%3.0f/%3.0f)  corner error %.1f cm  "
+                "door/drawer %.3f  opened fronts' articulation %.3f (%2.0f)  table height error %.1f mm\n",
+                label, seeds, matched_seen / std::max(1.0, seen), matched_seen, seen, matched / std::max(1.0, mapped), matched,
+                mapped, 100 * corner_sum / std::max(1.0, matched), classes_right / std::max(1.0, matched),
+                opened_right / std::max(1.0, opened), opened, 1000 * table_error_sum / std::max(1.0, seeds));
+  }
+};
+
+sim::SimulationParams sessionFor(std::uint64_t seed, int views) {
+  sim::SimulationParams p;
+  if (seed % 2 == 1) p.sensor = sim::laserSensor();
+  if (seed % 4 == 0) p.sensor.color = false;
+  p.views = views;
+  p.seed = p.kitchen.seed = seed;
+  p.kitchen.base_units = 3 + int(seed % 4);
+  p.kitchen.open_fronts = {0, 2};
+  return p;
+}
+
+// One plane in the whole model: ours against PCL's, time and inliers.
+void comparePlaneFits(const Cloud& cloud, std::uint64_t seed) {
+  std::vector<Eigen::Vector3d> xyz;
+  for (const Point& p : cloud) xyz.push_back(p.getVector3fMap().cast<double>());
+  const std::vector<double> weights(xyz.size(), 1.0);
+  WeightedRansacParams ours_params;
+  ours_params.inlier_distance = 0.015;
+  ours_params.max_iterations = 1000;
+  WeightedPlaneFit ours;
+  pcl::SACSegmentation<Point> theirs;
+  theirs.setModelType(pcl::SACMODEL_PLANE);
+  theirs.setMethodType(pcl::SAC_RANSAC);
+  theirs.setDistanceThreshold(0.015);
+  theirs.setMaxIterations(1000);
+  theirs.setProbability(0.99);
+  theirs.setOptimizeCoefficients(true);
+  const Cloud::ConstPtr shared(new Cloud(cloud));
+  theirs.setInputCloud(shared);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  const auto [ours_s, theirs_s] = bench::fastestAlternating(
+      3,
+      [&] {
+        Random random(seed, 0);
+        ours = fitPlaneWeightedRansac(xyz.data(), weights.data(), xyz.size(), ours_params, random);
+      },
+      [&] { theirs.segment(inliers, coefficients); });
+  std::printf("    plane fit on %zu points: WRANSAC %.3f s (%zu inliers, %d iterations), PCL SACSegmentation %.3f s (%zu inliers): "
+              "time ratio %.2f\n", cloud.size(), ours_s, ours.inliers.size(), ours.iterations, theirs_s, inliers.indices.size(),
+              ours_s / theirs_s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 20, views = 8, threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+  }
+  const std::string root = (fs::temp_directory_path() / "kitchenmap_bench_segmentation").string();
+  std::printf("environment modelling on %d simulated kitchens (%d views per state, true poses), %d threads\n", seeds, views, threads);
+  std::map<std::string, Totals> totals;
+  for (std::uint64_t seed = 1; seed <= std::uint64_t(seeds); ++seed) {
+    const sim::SimulationParams p = sessionFor(seed, views);
+    const std::string dir = root + "/" + std::to_string(seed);
+    sim::simulateSession(p, dir);
+    MergeParams merge;
+    merge.trust_poses = true;
+    merge.registration.threads = threads;
+    const MergeResult merged = mergeSession(readSession(dir), merge);
+    EnvironmentParams params;
+    params.seed = seed;
+    params.threads = threads;
+    EnvironmentModel m;
+    const double seconds = bench::secondsOf([&] { m = modelEnvironment(merged.model.cloud, params, &merged.open_model->cloud); });
+    const nlohmann::json truth = nlohmann::json::parse(std::ifstream(dir + "/ground_truth.json"));
+    const nlohmann::json s = sim::evaluateMap(truth, environmentDocument(m, {dir, seed, {}}), "segments");
+    const std::string sensor = p.sensor.kind == sim::SensorKind::Laser ? "laser" : p.sensor.color ? "camera" : "camera-bw";
+    std::printf("  seed %2llu %-9s %d units  %8zu points  %.2f s  fronts %2d seen %2d matched %2d mapped  recall %.2f precision %.2f  "
+                "corner %.1f cm  door/drawer %.2f  opened %d articulation %.2f  table height error %.1f mm\n",
+                (unsigned long long)seed, sensor.c_str(), p.kitchen.base_units, merged.model.size(), seconds,
+                s["fronts_seen"].get<int>(), s["fronts_matched"].get<int>(), s["fronts_mapped"].get<int>(),
+                s["front_recall"].get<double>(), s["front_precision"].get<double>(),
+                s["corner_error"].is_null() ? 0.0 : 100 * s["corner_error"].get<double>(), s["door_drawer_accuracy"].get<double>(),
+                s["opened_matched"].get<int>(), s["opened_articulation_accuracy"].get<double>(),
+                1000 * s.value("table_height_error", 0.0));
+    comparePlaneFits(merged.model.cloud, seed);
+    std::fflush(stdout);
+    totals[p.sensor.kind == sim::SensorKind::Laser ? "laser" : "camera"].add(s);
+    totals["all"].add(s);
+    fs::remove_all(dir);
+  }
+  std::printf("totals (recall over the fronts the scans saw at least half of)\n");
+  for (const auto& [label, t] : totals) t.print(label.c_str());
+  fs::remove_all(root);
+  return 0;
+}

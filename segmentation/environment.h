@@ -1,0 +1,43 @@
+#pragma once
+// Environment modelling on one registered cloud, the stages of section IV in order: up, ground
+// and tables (or, for a table-top view, the dominant plane under the objects), cupboard and
+// drawer fronts with how they open (compared with the same place with fronts opened, when given),
+// and the objects standing on the tables.
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/cloud.h"
+#include "segmentation/articulation.h"
+#include "segmentation/fronts.h"
+#include "segmentation/support_surfaces.h"
+#include "segmentation/tabletop_objects.h"
+
+namespace kitchenmap {
+
+struct EnvironmentParams {
+  bool tabletop = false;      // a single table-top view: up is the dominant plane's normal, which is the table
+  SupportParams support;      // support.up: the up direction otherwise
+  FrontParams fronts;
+  ArticulationParams articulation;
+  ObjectParams objects;
+  std::uint64_t seed = 1;     // of every random choice (passed to the stages)
+  int threads = 0;
+};
+
+struct EnvironmentModel {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::optional<Eigen::Vector4d> ground;
+  std::vector<SupportSurface> tables;       // and counters (kind)
+  std::vector<SupportSurface> shelves;
+  std::vector<DetectedFront> fronts;
+  std::vector<Articulation> articulations;  // one per front: observed, or implied by its class
+  std::vector<ObjectCandidate> objects;
+  Eigen::AlignedBox3d bounds;
+};
+
+// Needs normals. `open`: the same place with some fronts opened, in the same frame.
+EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& params, const Cloud* open = nullptr);
+
+}  // namespace kitchenmap

@@ -1,0 +1,546 @@
+#include "segmentation/fronts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <Eigen/Geometry>
+
+#include "core/statistics.h"
+#include "segmentation/plane_pieces.h"
+
+namespace kitchenmap {
+namespace {
+
+Eigen::Vector3d position(const Cloud& cloud, std::uint32_t i) { return cloud[i].getVector3fMap().cast<double>(); }
+Eigen::Vector3d normalOf(const Cloud& cloud, std::uint32_t i) { return cloud[i].getNormalVector3fMap().cast<double>(); }
+
+// The horizontal directions (modulo sign) that many near-horizontal normals share: the normals of
+// the walls and front rows, at most `count` of them, each the mean of its peak's normals.
+std::vector<Eigen::Vector3d> wallDirections(const Cloud& cloud, const Eigen::Vector3d& up, std::size_t count) {
+  const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  constexpr int kBins = 36;  // 5 degrees over [0, 180)
+  std::vector<double> histogram(kBins, 0);
+  std::vector<Eigen::Vector2d> sums(kBins, Eigen::Vector2d::Zero());
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d n = normalOf(cloud, i);
+    if (!n.allFinite() || std::abs(n.dot(up)) > std::sin(20 * M_PI / 180)) continue;
+    Eigen::Vector2d h(n.dot(e1), n.dot(e2));
+    if (h.y() < 0 || (h.y() == 0 && h.x() < 0)) h = -h;
+    const double angle = std::atan2(h.y(), h.x());
+    const int bin = std::min(kBins - 1, int(angle / M_PI * kBins));
+    histogram[bin] += 1;
+    sums[bin] += h.normalized();
+  }
+  const double total = std::accumulate(histogram.begin(), histogram.end(), 0.0);
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<bool> taken(kBins, false);
+  while (directions.size() < count) {
+    // The densest free bin with its two neighbours on each side (angles wrap at 180 degrees).
+    int best = -1;
+    double best_mass = 0;
+    for (int b = 0; b < kBins; ++b) {
+      if (taken[b]) continue;
+      double mass = 0;
+      for (int k = -2; k <= 2; ++k) mass += histogram[(b + k + kBins) % kBins];
+      if (mass > best_mass) best_mass = mass, best = b;
+    }
+    if (best < 0 || best_mass < 0.05 * total) break;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k = -2; k <= 2; ++k) {
+      const int b = (best + k + kBins) % kBins;
+      // Bins across the wrap hold the opposite orientation of the same direction.
+      sum += (best + k < 0 || best + k >= kBins) ? Eigen::Vector2d(-sums[b]) : sums[b];
+    }
+    for (int k = -4; k <= 4; ++k) taken[(best + k + kBins) % kBins] = true;
+    const Eigen::Vector2d d = sum.normalized();
+    directions.push_back((d.x() * e1 + d.y() * e2).normalized());
+  }
+  return directions;
+}
+
+// A vertical plane read as an image: s to the right (seen from in front), t up, in cells.
+struct PlaneImage {
+  Eigen::Vector3d normal, right, upward, origin;  // origin: the image's bottom-left corner
+  double cell = 0.01, band = 0.015;
+  int width = 0, height = 0;
+  std::vector<int> on, behind;                     // point counts per cell: on the plane, behind it
+  std::vector<int> front_count;                    // points from the band's back up to the handle depth ...
+  std::vector<double> front_offset;                // ... and the sum of their offsets from the plane
+  std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
+
+  // A cell whose points stand out of the plane on average (a handle, seen through the noise).
+  bool proud(int c, double height) const { return front_count[c] >= 2 && front_offset[c] >= height * front_count[c]; }
+
+  int index(int s, int t) const { return t * width + s; }
+  bool inside(int s, int t) const { return s >= 0 && t >= 0 && s < width && t < height; }
+  Eigen::Vector3d at(double s, double t) const { return origin + (s * right + t * upward) * cell; }
+};
+
+// The normal of a piece turned to where its points' normals face (the sensors' side).
+Eigen::Vector3d outwardNormal(const Cloud& cloud, const PlanePiece& piece) {
+  Eigen::Vector3d n = piece.plane.head<3>();
+  double agree = 0;
+  for (std::uint32_t i : piece.points) {
+    const Eigen::Vector3d m = normalOf(cloud, i);
+    if (m.allFinite()) agree += m.dot(n);
+  }
+  return agree < 0 ? -n : n;
+}
+
+PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
+  PlaneImage im;
+  im.cell = p.cell;
+  im.normal = outwardNormal(cloud, piece);
+  const double offset = piece.plane.head<3>().dot(im.normal) * piece.plane[3];
+  im.right = p.up.cross(im.normal).normalized();
+  im.upward = im.normal.cross(im.right);
+  im.band = piece.band;
+  Eigen::AlignedBox2d box;
+  for (std::uint32_t i : piece.points) {
+    const Eigen::Vector3d q = position(cloud, i);
+    box.extend(Eigen::Vector2d(im.right.dot(q), im.upward.dot(q)));
+  }
+  im.origin = -offset * im.normal + (box.min().x() - p.cell) * im.right + (box.min().y() - p.cell) * im.upward;
+  im.width = int(std::ceil(box.sizes().x() / p.cell)) + 2;
+  im.height = int(std::ceil(box.sizes().y() / p.cell)) + 2;
+  const std::size_t cells = std::size_t(im.width) * std::size_t(im.height);
+  im.on.assign(cells, 0), im.behind.assign(cells, 0), im.front_count.assign(cells, 0), im.front_offset.assign(cells, 0);
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d q = position(cloud, i) - im.origin;
+    const double off = im.normal.dot(q);
+    if (off < -p.gap_depth || off > p.handle_depth) continue;
+    const int s = int(std::floor(im.right.dot(q) / p.cell)), t = int(std::floor(im.upward.dot(q) / p.cell));
+    if (!im.inside(s, t)) continue;
+    const int c = im.index(s, t);
+    if (off < -im.band) {
+      ++im.behind[c];
+      continue;
+    }
+    ++im.front_count[c];
+    im.front_offset[c] += off;
+    im.members.push_back({i, c});
+    // A point on the plane's surface faces the way the plane does (floor and counter-top points
+    // that touch the plane do not).
+    const Eigen::Vector3d n = normalOf(cloud, i);
+    if (off <= im.band && !(n.allFinite() && std::abs(n.dot(im.normal)) < std::cos(45 * M_PI / 180))) ++im.on[c];
+  }
+  return im;
+}
+
+// Axis-aligned rectangles in image cells: [s0, s1) x [t0, t1).
+struct Region {
+  double s0 = 0, s1 = 0, t0 = 0, t1 = 0;
+  double width() const { return s1 - s0; }
+  double height() const { return t1 - t0; }
+  bool contains(const Eigen::Vector2d& q) const { return q.x() >= s0 && q.x() < s1 && q.y() >= t0 && q.y() < t1; }
+};
+
+struct ImageHandle {
+  Region extent;              // in cells
+  Eigen::Vector2d centre;     // in cells
+  FrontHandle handle;
+};
+
+// Connected components of the cells where `flag` holds (8-neighbours).
+std::vector<std::vector<int>> components(const PlaneImage& im, const std::vector<bool>& flag) {
+  std::vector<bool> seen(flag.size(), false);
+  std::vector<std::vector<int>> out;
+  for (int c = 0; c < int(flag.size()); ++c) {
+    if (!flag[c] || seen[c]) continue;
+    std::vector<int> stack = {c}, members;
+    seen[c] = true;
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      members.push_back(k);
+      const int s = k % im.width, t = k / im.width;
+      for (int dt = -1; dt <= 1; ++dt)
+        for (int ds = -1; ds <= 1; ++ds) {
+          if (!im.inside(s + ds, t + dt)) continue;
+          const int n = im.index(s + ds, t + dt);
+          if (flag[n] && !seen[n]) seen[n] = true, stack.push_back(n);
+        }
+    }
+    out.push_back(std::move(members));
+  }
+  return out;
+}
+
+// `flag` grown by one cell (8-neighbours).
+std::vector<bool> dilated(const PlaneImage& im, const std::vector<bool>& flag) {
+  std::vector<bool> out = flag;
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s) {
+      if (!flag[im.index(s, t)]) continue;
+      for (int dt = -1; dt <= 1; ++dt)
+        for (int ds = -1; ds <= 1; ++ds)
+          if (im.inside(s + ds, t + dt)) out[im.index(s + ds, t + dt)] = true;
+    }
+  return out;
+}
+
+// The share of the ring of cells two cells around `r` that hold points on the plane.
+double surroundOnPlane(const PlaneImage& im, const Region& r) {
+  int on = 0, total = 0;
+  for (int t = int(r.t0) - 2; t < int(r.t1) + 2; ++t)
+    for (int s = int(r.s0) - 2; s < int(r.s1) + 2; ++s) {
+      const bool ring = s < int(r.s0) || s >= int(r.s1) || t < int(r.t0) || t >= int(r.t1);
+      if (!ring) continue;
+      ++total;
+      on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
+    }
+  return total ? double(on) / total : 0;
+}
+
+// Handles: compact groups of cells whose points stand `height` out of the plane on average
+// (robust to noise wider than the handle's height), surrounded by the
+// plane and away from the image's border (a counter's edge or a chair in front is no handle).
+std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height) {
+  std::vector<bool> proud(im.on.size(), false);
+  for (int c = 0; c < int(proud.size()); ++c) proud[c] = im.proud(c, height);
+  const std::vector<bool> grown = dilated(im, proud);  // a bar seen in pieces (its posts shadow it) is one handle
+  std::vector<ImageHandle> handles;
+  const double cell = im.cell;
+  for (std::vector<int> group : components(im, grown)) {
+    group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !proud[c]; }), group.end());
+    Region r{1e9, -1e9, 1e9, -1e9};
+    for (int c : group) {
+      const int s = c % im.width, t = c / im.width;
+      r.s0 = std::min(r.s0, double(s)), r.s1 = std::max(r.s1, double(s + 1));
+      r.t0 = std::min(r.t0, double(t)), r.t1 = std::max(r.t1, double(t + 1));
+    }
+    const bool at_border = r.s0 <= 1 || r.t0 <= 1 || r.s1 >= im.width - 1 || r.t1 >= im.height - 1;
+    if (group.size() < 5 || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5) continue;
+    if (surroundOnPlane(im, r) < 0.6) continue;  // a handle stands on a front
+    ImageHandle h;
+    h.extent = r;
+    h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
+    const double longer = std::max(r.width(), r.height()) * cell, shorter = std::min(r.width(), r.height()) * cell;
+    h.handle.kind = longer >= 0.06 && longer >= 2.2 * shorter ? "bar" : "knob";
+    h.handle.vertical = h.handle.kind == "bar" && r.height() > r.width();
+    // Its position: the mean of its points that stand out.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+    std::vector<bool> in_group(im.on.size(), false);
+    for (int c : group) in_group[c] = true;
+    for (const auto& [i, c] : im.members)
+      if (in_group[c] && im.normal.dot(position(cloud, i) - im.origin) > height) sum += position(cloud, i), ++n;
+    h.handle.position = n ? Eigen::Vector3d(sum / double(n)) : im.at(h.centre.x(), h.centre.y());
+    handles.push_back(h);
+  }
+  return handles;
+}
+
+struct EdgeEvidence {
+  std::vector<bool> border, gap, edge;  // per cell; edge = border or gap
+};
+
+// Occupied cells: points on the plane or a handle, small holes (most neighbours occupied) closed.
+std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles) {
+  std::vector<bool> occupied(im.on.size(), false);
+  for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0;
+  for (const ImageHandle& h : handles)
+    for (int t = int(h.extent.t0); t < int(h.extent.t1); ++t)
+      for (int s = int(h.extent.s0); s < int(h.extent.s1); ++s) occupied[im.index(s, t)] = true;
+  std::vector<bool> closed = occupied;
+  for (int t = 1; t + 1 < im.height; ++t)
+    for (int s = 1; s + 1 < im.width; ++s) {
+      int around = 0;
+      for (int dt = -1; dt <= 1; ++dt)
+        for (int ds = -1; ds <= 1; ++ds) around += (ds || dt) && occupied[im.index(s + ds, t + dt)];
+      if (around >= 6) closed[im.index(s, t)] = true;
+    }
+  return closed;
+}
+
+// Edge points: the border of the occupied cells (except around handles, whose shadow is no
+// edge) and the gap cells, where clearly more points lie behind the plane than elsewhere on it.
+EdgeEvidence edgeEvidence(const PlaneImage& im, const std::vector<bool>& occupied, const std::vector<ImageHandle>& handles) {
+  EdgeEvidence e;
+  e.border.assign(occupied.size(), false);
+  e.gap.assign(occupied.size(), false);
+  e.edge.assign(occupied.size(), false);
+  std::vector<bool> shadow(occupied.size(), false);
+  for (const ImageHandle& h : handles)
+    for (int t = int(h.extent.t0) - 3; t < int(h.extent.t1) + 3; ++t)
+      for (int s = int(h.extent.s0) - 3; s < int(h.extent.s1) + 3; ++s)
+        if (im.inside(s, t)) shadow[im.index(s, t)] = true;
+  std::vector<double> ratios;
+  for (std::size_t c = 0; c < occupied.size(); ++c)
+    if (im.on[c] + im.behind[c] >= 2) ratios.push_back(double(im.behind[c]) / double(im.on[c] + im.behind[c]));
+  const double background = ratios.empty() ? 0 : median(ratios);
+  std::vector<double> deviations;
+  for (double r : ratios) deviations.push_back(std::abs(r - background));
+  const double spread = deviations.empty() ? 0 : 1.4826 * median(std::move(deviations));
+  const double gap_level = background + std::max(0.25, 4 * spread);
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s) {
+      const int c = im.index(s, t);
+      const int seen = im.on[c] + im.behind[c];
+      const double ratio = seen > 0 ? double(im.behind[c]) / seen : 0;
+      e.gap[c] = im.behind[c] >= 1 && ratio >= gap_level;
+      e.border[c] = !e.gap[c] && occupied[c] && !shadow[c] &&
+                    (!im.inside(s - 1, t) || !im.inside(s + 1, t) || !im.inside(s, t - 1) || !im.inside(s, t + 1) ||
+                     !occupied[im.index(s - 1, t)] || !occupied[im.index(s + 1, t)] || !occupied[im.index(s, t - 1)] ||
+                     !occupied[im.index(s, t + 1)]);
+      e.edge[c] = e.gap[c] || e.border[c];
+    }
+  return e;
+}
+
+// WRANSAC segments through the centres (metres of the image) of the flagged cells.
+std::vector<Segment2> segmentsOf(const PlaneImage& im, const std::vector<bool>& flag, const LineParams& params) {
+  std::vector<Eigen::Vector2d> points;
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s)
+      if (flag[im.index(s, t)]) points.emplace_back((s + 0.5) * im.cell, (t + 0.5) * im.cell);
+  return fitSegments(points, std::vector<double>(points.size(), 1.0), params);
+}
+
+// A line of the image snapped to an axis: its position across (cells) and its support along.
+struct AxisLine {
+  double position = 0;
+  const Line2* line = nullptr;
+  double sign = 1;   // +1 when the family's direction points along the axis
+  double coverage(double from, double to, double cell) const {
+    return sign > 0 ? line->coverage(from * cell, to * cell) : line->coverage(-to * cell, -from * cell);
+  }
+};
+
+// The lines of the family closest to `axis` (image axis, unit), when within the tolerance.
+std::vector<AxisLine> axisLines(const std::vector<LineFamily>& families, const Eigen::Vector2d& axis, double tolerance_deg,
+                                double cell) {
+  const LineFamily* best = nullptr;
+  for (const LineFamily& f : families)
+    if (std::abs(f.direction.dot(axis)) >= std::cos(tolerance_deg * M_PI / 180) &&
+        (!best || std::abs(f.direction.dot(axis)) > std::abs(best->direction.dot(axis))))
+      best = &f;
+  std::vector<AxisLine> out;
+  if (!best) return out;
+  const Eigen::Vector2d normal(-best->direction.y(), best->direction.x());
+  const Eigen::Vector2d across(axis.y(), -axis.x());  // the image coordinate a line's position is measured in
+  for (const Line2& line : best->lines) {
+    const double middle = (line.support.front().first + line.support.back().second) / 2;
+    const Eigen::Vector2d at = line.offset * normal + middle * best->direction;
+    out.push_back({std::abs(across.dot(at)) / cell, &line, best->direction.dot(axis) > 0 ? 1.0 : -1.0});
+  }
+  return out;
+}
+
+struct Cuts {
+  std::vector<AxisLine> vertical, horizontal;  // positions in s, in t
+};
+
+struct Leaf {
+  Region region;
+  std::vector<const ImageHandle*> handles;
+};
+
+class Splitter {
+  static constexpr double kLeastPart = 0.03;  // metres
+
+ public:
+  Splitter(const Cuts& cuts, const std::vector<ImageHandle>& handles, const FrontParams& p)
+      : cuts_(cuts), handles_(handles), p_(p) {}
+
+  void split(const Region& r, std::vector<Leaf>& leaves) const {
+    std::vector<const ImageHandle*> inside;
+    for (const ImageHandle& h : handles_)
+      if (r.contains(h.centre)) inside.push_back(&h);
+    Region a, b;
+    if (cutAlongLine(r, a, b) || (inside.size() >= 2 && cutBetweenHandles(r, inside, a, b))) {
+      split(a, leaves);
+      split(b, leaves);
+      return;
+    }
+    leaves.push_back({r, inside});
+  }
+
+ private:
+  // The best-supported line across the region. A line close to the region's border may cut off
+  // a sliver (a plinth, a reveal), which is then too small to be a front.
+  bool cutAlongLine(const Region& r, Region& a, Region& b) const {
+    const double min_w = kLeastPart / p_.cell, min_h = kLeastPart / p_.cell;
+    double best = p_.min_side_support;
+    bool found = false;
+    for (const AxisLine& l : cuts_.vertical) {
+      if (l.position < r.s0 + min_w || l.position > r.s1 - min_w) continue;
+      const double c = l.coverage(r.t0, r.t1, p_.cell);
+      if (c > best) best = c, found = true, a = r, b = r, a.s1 = b.s0 = l.position;
+    }
+    for (const AxisLine& l : cuts_.horizontal) {
+      if (l.position < r.t0 + min_h || l.position > r.t1 - min_h) continue;
+      const double c = l.coverage(r.s0, r.s1, p_.cell);
+      if (c > best) best = c, found = true, a = r, b = r, a.t1 = b.t0 = l.position;
+    }
+    return found;
+  }
+
+  // Midway across the widest free gap between the handles' extents. Fronts side by side carry
+  // their handles at one height, so a cut between handles along s (a vertical cut) needs the
+  // handles either side of it to share a height; stacked fronts may differ in both.
+  bool cutBetweenHandles(const Region& r, const std::vector<const ImageHandle*>& inside, Region& a, Region& b) const {
+    double best_gap = 0;
+    bool found = false;
+    for (const bool vertical : {true, false}) {
+      std::vector<const ImageHandle*> sorted = inside;
+      const auto lo_of = [&](const ImageHandle* h) { return vertical ? h->extent.s0 : h->extent.t0; };
+      const auto hi_of = [&](const ImageHandle* h) { return vertical ? h->extent.s1 : h->extent.t1; };
+      std::sort(sorted.begin(), sorted.end(), [&](const auto* x, const auto* y) { return lo_of(x) < lo_of(y); });
+      const double lo = vertical ? r.s0 : r.t0, hi = vertical ? r.s1 : r.t1;
+      const double least = (vertical ? p_.min_width : p_.min_height) / p_.cell;
+      const ImageHandle* reach = sorted.front();
+      for (std::size_t k = 1; k < sorted.size(); ++k) {
+        const ImageHandle* next = sorted[k];
+        const double gap = lo_of(next) - hi_of(reach), at = (lo_of(next) + hi_of(reach)) / 2;
+        const bool same_height = std::min(reach->extent.t1, next->extent.t1) > std::max(reach->extent.t0, next->extent.t0);
+        if (gap > best_gap && at - lo >= least && hi - at >= least && (!vertical || same_height)) {
+          best_gap = gap, found = true, a = r, b = r;
+          (vertical ? a.s1 : a.t1) = at;
+          (vertical ? b.s0 : b.t0) = at;
+        }
+        if (hi_of(next) > hi_of(reach)) reach = next;
+      }
+    }
+    return found;
+  }
+
+  const Cuts& cuts_;
+  const std::vector<ImageHandle>& handles_;
+  const FrontParams& p_;
+};
+
+// The share of a side's cells (the cells along its border row or column, one cell either side
+// of it) that hold an edge point (or a gap). Sides in order bottom, right, top, left.
+double sideSupport(const std::vector<bool>& flag, const PlaneImage& im, double from, double to, double at, bool vertical) {
+  int supported = 0, total = 0;
+  for (int k = int(std::floor(from)); k < int(std::ceil(to)); ++k) {
+    ++total;
+    bool hit = false;
+    for (int d = -1; d <= 1 && !hit; ++d) {
+      const int s = vertical ? int(std::floor(at)) + d : k, t = vertical ? k : int(std::floor(at)) + d;
+      hit = im.inside(s, t) && flag[im.index(s, t)];
+    }
+    supported += hit;
+  }
+  return total ? double(supported) / total : 0;
+}
+
+std::array<double, 4> sidesSupport(const std::vector<bool>& flag, const PlaneImage& im, const Region& r) {
+  return {sideSupport(flag, im, r.s0, r.s1, r.t0, false), sideSupport(flag, im, r.t0, r.t1, r.s1 - 1, true),
+          sideSupport(flag, im, r.s0, r.s1, r.t1 - 1, false), sideSupport(flag, im, r.t0, r.t1, r.s0, true)};
+}
+
+double fillOf(const std::vector<bool>& occupied, const PlaneImage& im, const Region& r) {
+  int on = 0, total = 0;
+  for (int t = int(r.t0); t < int(r.t1); ++t)
+    for (int s = int(r.s0); s < int(r.s1); ++s) ++total, on += im.inside(s, t) && occupied[im.index(s, t)];
+  return total ? double(on) / total : 0;
+}
+
+// Door or drawer from the front's shape and handle: a vertical bar, or a handle near a side
+// edge, belongs to a door; a front wider than tall and low belongs to a drawer.
+std::string classify(const Region& r, const ImageHandle* handle, double cell) {
+  const double w = r.width() * cell, h = r.height() * cell;
+  if (handle) {
+    if (handle->handle.vertical) return "cabinet";
+    const double from_side = std::min(handle->centre.x() - r.s0, r.s1 - handle->centre.x()) / r.width();
+    if (from_side < 0.25 && w > 0.25) return "cabinet";
+  }
+  return w >= 1.1 * h && h <= 0.4 ? "drawer" : "cabinet";
+}
+
+// Whether two parts of a cut share a stretch of border.
+bool bordering(const Region& a, const Region& b) {
+  const double overlap_s = std::min(a.s1, b.s1) - std::max(a.s0, b.s0), overlap_t = std::min(a.t1, b.t1) - std::max(a.t0, b.t0);
+  const bool side_by_side = (a.s1 == b.s0 || b.s1 == a.s0) && overlap_t > 0;
+  const bool stacked = (a.t1 == b.t0 || b.t1 == a.t0) && overlap_s > 0;
+  return side_by_side || stacked;
+}
+
+// The bounding region of the occupied cells.
+Region occupiedBounds(const std::vector<bool>& occupied, const PlaneImage& im) {
+  Region r{1e9, -1e9, 1e9, -1e9};
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s)
+      if (occupied[im.index(s, t)]) {
+        r.s0 = std::min(r.s0, double(s)), r.s1 = std::max(r.s1, double(s + 1));
+        r.t0 = std::min(r.t0, double(t)), r.t1 = std::max(r.t1, double(t + 1));
+      }
+  return r;
+}
+
+DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<double, 4>& support) {
+  DetectedFront f;
+  const Region& r = leaf.region;
+  f.corners = {im.at(r.s0, r.t0), im.at(r.s1, r.t0), im.at(r.s1, r.t1), im.at(r.s0, r.t1)};
+  f.normal = im.normal;
+  f.support = (support[0] + support[1] + support[2] + support[3]) / 4;
+  if (leaf.handles.size() == 1) f.handle = leaf.handles.front()->handle;
+  f.cls = classify(r, leaf.handles.size() == 1 ? leaf.handles.front() : nullptr, im.cell);
+  for (const auto& [i, c] : im.members) {
+    const Eigen::Vector2d q(c % im.width + 0.5, c / im.width + 0.5);
+    if (r.contains(q)) f.points.push_back(i);
+  }
+  std::sort(f.points.begin(), f.points.end());
+  return f;
+}
+
+std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
+  const PlaneImage im = imageOf(cloud, piece, p);
+  const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height);
+  const std::vector<bool> occupied = occupancy(im, handles);
+  const EdgeEvidence edges = edgeEvidence(im, occupied, handles);
+  // Border and gap points are fitted apart: the sparse gaps would otherwise wait behind the many
+  // short segments of a ragged border.
+  std::vector<Segment2> segments = segmentsOf(im, edges.border, p.lines);
+  const std::vector<Segment2> gap_segments = segmentsOf(im, edges.gap, p.gap_lines);
+  segments.insert(segments.end(), gap_segments.begin(), gap_segments.end());
+  const std::vector<LineFamily> families = groupIntoLines(segments, p.lines);
+  const Cuts cuts{axisLines(families, Eigen::Vector2d::UnitY(), p.lines.direction_tolerance_deg, p.cell),
+                  axisLines(families, Eigen::Vector2d::UnitX(), p.lines.direction_tolerance_deg, p.cell)};
+  std::vector<Leaf> leaves;
+  Splitter(cuts, handles, p).split(occupiedBounds(occupied, im), leaves);
+  const auto sized = [&](const Region& r) {
+    return r.width() * p.cell >= p.min_width && r.width() * p.cell <= p.max_width && r.height() * p.cell >= p.min_height &&
+           r.height() * p.cell <= p.max_height && fillOf(occupied, im, r) >= p.min_fill;
+  };
+  std::vector<const Leaf*> handled;
+  for (const Leaf& leaf : leaves)
+    if (leaf.handles.size() == 1 && sized(leaf.region)) handled.push_back(&leaf);
+  std::vector<DetectedFront> fronts;
+  for (const Leaf& leaf : leaves) {
+    if (!sized(leaf.region) || leaf.handles.size() > 1) continue;
+    // A part without a handle is a front only when a gap shows along a side and it borders a
+    // front with a handle (push-to-open fronts in a row of handled ones); else it is a panel.
+    if (leaf.handles.empty()) {
+      const std::array<double, 4> gaps = sidesSupport(edges.gap, im, leaf.region);
+      const bool gap_side = *std::max_element(gaps.begin(), gaps.end()) >= p.min_side_support;
+      const bool beside = std::any_of(handled.begin(), handled.end(), [&](const Leaf* h) { return bordering(h->region, leaf.region); });
+      if (!gap_side || !beside) continue;
+    }
+    fronts.push_back(frontOf(im, leaf, sidesSupport(edges.edge, im, leaf.region)));
+  }
+  return fronts;
+}
+
+}  // namespace
+
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& params) {
+  std::vector<DetectedFront> fronts;
+  PlanePieceParams pieces;
+  pieces.inlier_distance = params.plane_distance;
+  pieces.min_area = params.min_plane_area;
+  pieces.seed = params.seed;
+  for (const Eigen::Vector3d& direction : wallDirections(cloud, params.up.normalized(), 4)) {
+    pieces.direction = direction;
+    for (const PlanePiece& piece : findPlanePieces(cloud, pieces)) {
+      std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
+      fronts.insert(fronts.end(), found.begin(), found.end());
+    }
+  }
+  return fronts;
+}
+
+}  // namespace kitchenmap

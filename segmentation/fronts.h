@@ -1,0 +1,70 @@
+#pragma once
+// Cupboard and drawer fronts (Rusu et al., section IV-B) on vertical planes of a registered model.
+// For every vertical plane piece, the model is read as an image of the plane: points on it, points
+// behind it (the gaps between fronts, which open onto the carcass) and points standing proud
+// (handles). Edge points - the piece's border and the gap cells - give WRANSAC line segments,
+// joined into vertical and horizontal lines; the piece is then cut along its best-supported
+// lines, and where two handles share a part with no line between them, midway between the
+// handles (one front, one handle), until every part is a rectangle bounded by four lines. Parts
+// within the size limits that carry a handle, or a gap along a side, are the fronts; a class
+// (door or drawer) follows from their shape and handle.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/cloud.h"
+#include "segmentation/line_segments.h"
+
+namespace kitchenmap {
+
+// Line search for sparse evidence: few points, far apart.
+inline LineParams sparseLines() {
+  LineParams p;
+  p.min_points = 4;
+  p.max_gap = 0.25;
+  p.cluster_distance = 0.25;
+  return p;
+}
+
+struct FrontParams {
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double min_width = 0.10, max_width = 1.50;    // metres; doors are 30-150 cm, drawers wider than tall
+  double min_height = 0.10, max_height = 1.50;  // metres; drawer fronts are often only 12-25 cm tall
+  double min_plane_area = 0.04;   // square metres: smaller vertical pieces hold no front
+  double plane_distance = 0.015;  // metres: least band of a front plane (widened to its noise)
+  double cell = 0.01;             // metres: the plane image's grid
+  double gap_depth = 0.10;        // metres behind the plane still counted as seen through a gap
+  double handle_depth = 0.08;     // metres in front of the plane still counted as a handle
+  double handle_height = 0.015;   // metres: a handle's cells stand this far out on average
+  double min_side_support = 0.5;  // share of a cut (or a side) that edge points must cover
+  double min_fill = 0.6;          // share of a front's cells that lie on the plane (or a handle)
+  LineParams lines;               // through the border of the plane's points
+  LineParams gap_lines = sparseLines();  // through the gap cells, which a scan hits only here and there
+  std::uint64_t seed = 1;
+};
+
+struct FrontHandle {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the proud points
+  std::string kind;               // "bar" (elongated) or "knob"
+  bool vertical = false;          // a bar along up
+};
+
+struct DetectedFront {
+  std::array<Eigen::Vector3d, 4> corners;   // formats.md order: counter-clockwise seen from in front, from bottom-left
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward, unit
+  std::optional<FrontHandle> handle;
+  std::string cls;                          // "cabinet" (a door) or "drawer"
+  double support = 0;                       // mean share of the four sides on detected edges
+  std::vector<std::uint32_t> points;        // model points on the front and its handle, ascending
+  double width() const { return (corners[1] - corners[0]).norm(); }
+  double height() const { return (corners[3] - corners[0]).norm(); }
+};
+
+// Needs normals. Fronts of every vertical plane piece, piece by piece.
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& params);
+
+}  // namespace kitchenmap

@@ -1,0 +1,87 @@
+#include "semantic_map/map_document.h"
+
+#include <ctime>
+
+#include "core/pose_json.h"
+
+namespace kitchenmap {
+namespace {
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+nlohmann::json planeJson(const Eigen::Vector4d& p) { return {p[0], p[1], p[2], p[3]}; }
+
+nlohmann::json boxJson(const Eigen::AlignedBox3d& b) { return {{"min", vectorToJson(b.min())}, {"max", vectorToJson(b.max())}}; }
+
+nlohmann::json surfaceJson(const SupportSurface& s, const std::string& id, bool shelf) {
+  nlohmann::json polygon = nlohmann::json::array();
+  for (const auto& p : s.polygon) polygon.push_back(vectorToJson(p));
+  nlohmann::json j = {{"id", id}, {"class", shelf ? "shelf" : "table"}, {"height", s.height},
+                      {"polygon", polygon}, {"plane", planeJson(s.plane)}, {"area", s.area}};
+  if (!shelf) j["kind"] = s.kind;
+  return j;
+}
+
+nlohmann::json articulationJson(const Articulation& a) {
+  nlohmann::json j = {{"type", a.type}, {"axis", vectorToJson(a.axis)}, {"limits", {a.limits[0], a.limits[1]}},
+                      {"observed", a.observed}};
+  if (a.type == "revolute") j["origin"] = vectorToJson(a.origin);
+  if (a.observed) j["opening"] = a.opening;
+  return j;
+}
+
+nlohmann::json frontJson(const DetectedFront& f, const Articulation& articulation, const std::string& id) {
+  nlohmann::json corners = nlohmann::json::array();
+  for (const auto& c : f.corners) corners.push_back(vectorToJson(c));
+  nlohmann::json j = {{"id", id}, {"class", f.cls}, {"front", {{"corners", corners}, {"normal", vectorToJson(f.normal)}}},
+                      {"state", "closed"}, {"articulation", articulationJson(articulation)}, {"support", f.support}};
+  if (f.handle) j["handle"] = {{"position", vectorToJson(f.handle->position)}, {"kind", f.handle->kind}};
+  return j;
+}
+
+nlohmann::json objectJson(const ObjectCandidate& c, std::size_t k, const std::vector<SupportSurface>& tables) {
+  // Its pose: origin at the centre of its base, on the table's plane.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d up = tables[c.surface].plane.head<3>();
+  pose.translation() = c.centroid - up * (up.dot(c.centroid) + tables[c.surface].plane[3]);
+  return {{"id", "o" + std::to_string(k)}, {"class", "unknown"}, {"confidence", 0.0},
+          {"ranking", nlohmann::json::array()}, {"centroid", vectorToJson(c.centroid)}, {"bbox", boxJson(c.bbox)},
+          {"pose", poseToJson(pose)}, {"on", "f" + std::to_string(c.surface)}, {"points", c.points.size()}};
+}
+
+}  // namespace
+
+nlohmann::json environmentDocument(const EnvironmentModel& m, const MapProvenance& provenance) {
+  nlohmann::json furniture = nlohmann::json::array(), objects = nlohmann::json::array();
+  nlohmann::json furniture_ids = nlohmann::json::array(), object_ids = nlohmann::json::array();
+  const auto add = [&](nlohmann::json item) {
+    furniture_ids.push_back(item["id"]);
+    furniture.push_back(std::move(item));
+  };
+  const auto next_id = [&] { return "f" + std::to_string(furniture.size()); };
+  for (const SupportSurface& t : m.tables) add(surfaceJson(t, next_id(), false));
+  for (const SupportSurface& s : m.shelves) add(surfaceJson(s, next_id(), true));
+  for (std::size_t k = 0; k < m.fronts.size(); ++k) add(frontJson(m.fronts[k], m.articulations[k], next_id()));
+  for (std::size_t k = 0; k < m.objects.size(); ++k) {
+    objects.push_back(objectJson(m.objects[k], k, m.tables));
+    object_ids.push_back(objects.back()["id"]);
+  }
+  const nlohmann::json region = {{"id", "r0"}, {"class", "kitchen"}, {"bbox", boxJson(m.bounds)},
+                                 {"gateways", nlohmann::json::array()}, {"furniture", furniture_ids}, {"objects", object_ids}};
+  return {{"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
+          {"provenance", {{"version", KITCHENMAP_VERSION}, {"created", utcNow()}, {"seed", provenance.seed},
+                          {"session", provenance.session}, {"config", provenance.config}}},
+          {"ground_plane", m.ground ? planeJson(*m.ground) : nlohmann::json(nullptr)},
+          {"scans", nlohmann::json::array()},
+          {"regions", {region}},
+          {"gateways", nlohmann::json::array()},
+          {"furniture", furniture},
+          {"objects", objects}};
+}
+
+}  // namespace kitchenmap
