@@ -43,6 +43,7 @@ add_subdirectory(registration)
 add_subdirectory(resampling)
 add_subdirectory(segmentation)
 add_subdirectory(simulation)
+add_subdirectory(classification)
 add_subdirectory(semantic_map)
 add_subdirectory(apps)
 

@@ -5,7 +5,9 @@ add_executable(kitchenmap
   cmd_acquire.cpp
   cmd_align.cpp
   cmd_cloud.cpp
+  cmd_map.cpp
   cmd_merge.cpp
+  cmd_objects.cpp
   cmd_register.cpp
   cmd_resample.cpp
   cmd_segment.cpp
@@ -13,4 +15,4 @@ add_executable(kitchenmap
   registration_options.cpp
 )
 target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
-target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_semantic_map kitchenmap_simulation CLI11::CLI11)
+target_link_libraries(kitchenmap PRIVATE kitchenmap_core kitchenmap_registration kitchenmap_resampling kitchenmap_semantic_map kitchenmap_classification kitchenmap_simulation CLI11::CLI11)

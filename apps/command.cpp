@@ -62,5 +62,6 @@ Eigen::Vector3f parseVector3(const std::string& text, const std::string& option)
 }
 
 std::string defaultSessionDirectory() { return std::string(KITCHENMAP_DATA_DIR) + "/demo_session"; }
+std::string defaultObjectModel() { return std::string(KITCHENMAP_DATA_DIR) + "/object_model.json"; }
 
 }  // namespace kitchenmap::app

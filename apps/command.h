@@ -53,8 +53,14 @@ void addMergeCommand(CLI::App& app, Run& run);
 void addSimulateCommand(CLI::App& app, Run& run);
 void addEvaluateCommand(CLI::App& app, Run& run);
 void addSegmentCommand(CLI::App& app, Run& run);
+void addMakeMeshesCommand(CLI::App& app, Run& run);
+void addTrainCommand(CLI::App& app, Run& run);
+void addClassifyCommand(CLI::App& app, Run& run);
+void addMapCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.
 std::string defaultSessionDirectory();
+// The default object classifier shipped in data/ (scripts/make-default-model.sh).
+std::string defaultObjectModel();
 
 }  // namespace kitchenmap::app

@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
   app::addEvaluateCommand(app, run);
   app::addSegmentCommand(app, run);
   app::addResampleCommand(app, run);
+  app::addMakeMeshesCommand(app, run);
+  app::addTrainCommand(app, run);
+  app::addClassifyCommand(app, run);
+  app::addMapCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

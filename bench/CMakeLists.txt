@@ -21,3 +21,7 @@ target_link_libraries(bench_merge PRIVATE kitchenmap_registration kitchenmap_sim
 add_executable(bench_segmentation bench_segmentation.cpp)
 target_link_libraries(bench_segmentation PRIVATE kitchenmap_semantic_map kitchenmap_registration kitchenmap_simulation
   pcl_segmentation pcl_sample_consensus)
+
+add_executable(bench_classification bench_classification.cpp)
+target_compile_definitions(bench_classification PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
+target_link_libraries(bench_classification PRIVATE kitchenmap_classification pcl_features pcl_search pcl_kdtree)

@@ -31,6 +31,7 @@
 #include "core/cloud_io.h"
 
 #include "resampling/rmls.h"
+#include "simulation/mesh_io.h"
 #include "simulation/mesh_surface.h"
 #include "simulation/surfaces.h"
 
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::is_directory(dir)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(dir))
       if (entry.path().extension() == ".obj")
-        surfaces.push_back(sim::makeMeshSurface(sim::readObjStanding(entry.path().string()), std::string("mesh ") + cls));
+        surfaces.push_back(sim::makeMeshSurface(sim::readMeshStanding(entry.path().string()), std::string("mesh ") + cls));
   }
   struct Noise {
     const char* name;

@@ -27,6 +27,7 @@ void Progress::advance(std::size_t steps) {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_print_ < kPrintInterval) return;
   last_print_ = now;
+  printed_ = true;
   print(done);
 }
 
@@ -39,7 +40,9 @@ void Progress::finish() {
   std::lock_guard<std::mutex> lock(print_mutex_);
   if (finished_) return;
   finished_ = true;
-  if (g_enabled) std::fprintf(stderr, "[%s] done in %.2f s\n", stage_.c_str(), elapsedSeconds());
+  // Work that took under a second and showed no progress needs no closing line either.
+  if (g_enabled && (printed_ || elapsedSeconds() >= 1.0))
+    std::fprintf(stderr, "[%s] done in %.2f s\n", stage_.c_str(), elapsedSeconds());
 }
 
 }  // namespace kitchenmap

@@ -1,6 +1,7 @@
 #pragma once
 // Progress of long work on stderr: "[stage]  42%  1.3 s", at most twice a second, and a final
-// "[stage] done in 2.1 s". Off unless enabled (the command line enables it unless --quiet).
+// "[stage] done in 2.1 s" for work that took a second or more. Off unless enabled (the command
+// line enables it unless --quiet).
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -34,6 +35,7 @@ class Progress {
   std::chrono::steady_clock::time_point last_print_;
   std::mutex print_mutex_;
   bool finished_ = false;
+  bool printed_ = false;
 };
 
 }  // namespace kitchenmap

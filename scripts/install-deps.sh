@@ -9,6 +9,7 @@ packages=(
   libcgal-dev libsvm-dev liboctomap-dev libceres-dev
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev
+  liburdfdom-tools octomap-tools
 )
 
 missing=()

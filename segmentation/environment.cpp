@@ -44,7 +44,7 @@ EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& p
     std::vector<SupportSurface> pieces = findHorizontalPieces(cloud, support);
     if (!pieces.empty()) m.tables.push_back(pieces.front());
   } else {
-    SupportScene scene = findSupportSurfaces(cloud, support);
+    SupportScene scene = findSupportSurfaces(cloud, support, params.ground);
     m.tables = std::move(scene.tables);
     m.shelves = std::move(scene.shelves);
     m.ground = scene.ground;

@@ -19,6 +19,7 @@ namespace kitchenmap {
 struct EnvironmentParams {
   bool tabletop = false;      // a single table-top view: up is the dominant plane's normal, which is the table
   SupportParams support;      // support.up: the up direction otherwise
+  std::optional<Eigen::Vector4d> ground;  // a known ground plane (unit normal up); else the lowest large horizontal piece
   FrontParams fronts;
   ArticulationParams articulation;
   ObjectParams objects;

@@ -4,6 +4,7 @@ add_library(kitchenmap_simulation
   evaluate.cpp
   kitchen.cpp
   mesh.cpp
+  mesh_io.cpp
   mesh_surface.cpp
   raycaster.cpp
   sensor.cpp

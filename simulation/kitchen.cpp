@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/random.h"
+#include "simulation/mesh_io.h"
 
 namespace kitchenmap::sim {
 namespace {
@@ -300,17 +301,17 @@ class Builder {
     return m;
   }
 
-  // The first OBJ mesh of the class in mesh_dir, if any.
+  // A mesh of the class from mesh_dir (any of the formats readMesh reads), if any.
   std::optional<TriangleMesh> meshObject(const std::string& cls) {
     if (params_.mesh_dir.empty()) return std::nullopt;
     const std::filesystem::path dir = std::filesystem::path(params_.mesh_dir) / cls;
     if (!std::filesystem::is_directory(dir)) return std::nullopt;
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().extension() == ".obj") files.push_back(e.path().string());
+      if (isMeshFile(e.path().string())) files.push_back(e.path().string());
     if (files.empty()) return std::nullopt;
     std::sort(files.begin(), files.end());
-    TriangleMesh m = readObjStanding(files[random_.next() % files.size()]);
+    TriangleMesh m = readMeshStanding(files[random_.next() % files.size()]);
     const double scale = between(random_, 0.9, 1.1);
     for (Eigen::Vector3d& v : m.vertices) v *= scale;
     return m;

@@ -23,7 +23,7 @@ struct KitchenParams {
   bool shelf_unit = true;
   int chairs = 2;
   int objects = 6;                 // 3-8 objects on the table and the counter
-  std::string mesh_dir;            // optional: <class>/*.obj meshes to place as objects too
+  std::string mesh_dir;            // optional: <class>/*.{obj,ply,off,stl} meshes to place as objects too
   std::vector<int> open_fronts;    // indices into the fronts: opened (doors 70 deg, drawers 30 cm)
 };
 

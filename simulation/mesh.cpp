@@ -1,10 +1,6 @@
 #include "simulation/mesh.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
-
-#include "core/errors.h"
 
 namespace kitchenmap::sim {
 
@@ -57,53 +53,6 @@ Eigen::AlignedBox3d bounds(const TriangleMesh& mesh) {
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& v : mesh.vertices) box.extend(v);
   return box;
-}
-
-namespace {
-
-void normaliseStanding(TriangleMesh& m) {
-  Eigen::AlignedBox3d box = bounds(m);
-  const double largest = box.sizes().maxCoeff();
-  const double unit = largest > 20 ? 0.001 : largest > 2 ? 0.01 : 1.0;
-  auto stands_on = [&](int axis) { return std::abs(box.min()[axis]) < 0.05 * box.sizes()[axis]; };
-  if (!stands_on(2) && stands_on(1))
-    for (Eigen::Vector3d& v : m.vertices) v = Eigen::Vector3d(v.x(), -v.z(), v.y());
-  box = bounds(m);
-  const Eigen::Vector3d base(box.center().x(), box.center().y(), box.min().z());
-  for (Eigen::Vector3d& v : m.vertices) v = (v - base) * unit;
-}
-
-}  // namespace
-
-TriangleMesh readObjStanding(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open");
-  TriangleMesh m;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (key == "v") {
-      Eigen::Vector3d v;
-      if (!(words >> v.x() >> v.y() >> v.z())) throw InputError(path, "malformed vertex line '" + line + "'");
-      m.vertices.push_back(v);
-    } else if (key == "f") {
-      std::vector<int> polygon;
-      for (std::string item; words >> item;) {
-        const int index = std::atoi(item.c_str());  // "7/3/2" -> 7
-        polygon.push_back(index < 0 ? int(m.vertices.size()) + index : index - 1);
-      }
-      for (std::size_t k = 2; k < polygon.size(); ++k) m.faces.push_back({polygon[0], polygon[k - 1], polygon[k]});
-    }
-  }
-  for (const Eigen::Vector3i& f : m.faces)
-    for (int k = 0; k < 3; ++k)
-      if (f[k] < 0 || f[k] >= int(m.vertices.size())) throw InputError(path, "face index out of range");
-  if (m.faces.empty()) throw InputError(path, "no faces");
-  normaliseStanding(m);
-  m.face_part.assign(m.faces.size(), 0);
-  return m;
 }
 
 }  // namespace kitchenmap::sim

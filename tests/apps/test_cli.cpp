@@ -196,6 +196,88 @@ TEST(Cli, SegmentKeepsTheInputLayoutInItsLabels) {
   EXPECT_EQ(doc["objects"][0]["on"], doc["furniture"][0]["id"]);
 }
 
+TEST(Cli, MakeMeshesTrainAndClassify) {
+  test::ScratchDir d;
+  Outcome o = run("make-meshes --quiet --json --per-class 2 -o " + d.file("meshes"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["meshes"], 12);
+  EXPECT_TRUE(std::filesystem::exists(d.file("meshes/mug/mug_001.ply")));
+  o = run("train --quiet --json --views 1 --noise 0.001 --pairs 2000 --folds 2 " + d.file("meshes") + " -o " + d.file("model.json"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto trained = nlohmann::json::parse(o.out);
+  EXPECT_EQ(trained["classes"].size(), 6u);
+  EXPECT_EQ(trained["samples"], 12 * 2);
+  // Any object's points classify into one of the classes, with a full ranking: the bunny's.
+  o = run("classify --json " + d.file("model.json") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto c = nlohmann::json::parse(o.out);
+  ASSERT_EQ(c["ranking"].size(), 6u);
+  EXPECT_EQ(c["class"], c["ranking"][0][0]);
+  double sum = 0;
+  for (const auto& r : c["ranking"]) sum += r[1].get<double>();
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  // Bad input: one line, exit 2.
+  o = run("classify " + d.file("missing.json") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  o = run("train --quiet " + d.file("meshes/mug") + " -o " + d.file("bad.json"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(d.file("bad.json")));
+}
+
+bool toolAccepts(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
+
+TEST(Cli, MapTheDemoSessionIntoEveryExport) {
+  test::ScratchDir d;
+  const Outcome o = run("map --quiet --json -o " + d.file("out"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto figures = nlohmann::json::parse(o.out);
+  EXPECT_EQ(figures["scans"], 6);
+  EXPECT_EQ(figures["frame"], "world");
+  const auto map = nlohmann::json::parse(test::readText(d.file("out/semantic_map.json")));
+  EXPECT_EQ(map["format"], "kitchenmap-semantic-map/1");
+  ASSERT_EQ(map["scans"].size(), 6u);
+  EXPECT_EQ(map["scans"][0]["status"], "ok");
+  EXPECT_EQ(map["obstacles"]["octomap"], "obstacles.bt");
+  EXPECT_FALSE(map["provenance"]["config"].empty());
+  for (const auto& object : map["objects"]) {
+    EXPECT_NE(object["class"], "unknown");  // classified with data/object_model.json
+    EXPECT_EQ(object["ranking"].size(), 6u);
+  }
+  const CloudData model = readCloud(d.file("out/model.pcd"));
+  EXPECT_GT(model.size(), 10000u);
+  ASSERT_TRUE(model.fields.label);
+  for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "report.md"})
+    EXPECT_TRUE(std::filesystem::exists(d.file(std::string("out/") + file))) << file;
+  // The planners' own tools read the exports (Debian's liburdfdom-tools and octomap-tools).
+  EXPECT_TRUE(toolAccepts("check_urdf " + d.file("out/kitchen.urdf")));
+  EXPECT_TRUE(toolAccepts("convert_octree " + d.file("out/obstacles.bt") + " " + d.file("obstacles.ot")));
+}
+
+TEST(Cli, AMapRunThatFailsLeavesThePreviousOutputAsItWas) {
+  test::ScratchDir d;
+  std::filesystem::create_directories(d.file("out"));
+  test::writeText(d.file("out/semantic_map.json"), "previous");
+  // A session whose scan file is corrupt: exit 2, one line naming the file, OUT untouched.
+  std::filesystem::create_directories(d.file("session"));
+  test::writeText(d.file("session/session.json"),
+                  R"({"format": "kitchenmap-session/1", "units": "m", "scans": [{"file": "scan_000.pcd"}]})");
+  test::writeText(d.file("session/scan_000.pcd"), "VERSION 0.7\nFIELDS x y z\n");
+  Outcome o = run("map --quiet " + d.file("session") + " -o " + d.file("out"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("scan_000.pcd"), std::string::npos) << o.err;
+  EXPECT_EQ(test::readText(d.file("out/semantic_map.json")), "previous");
+  // A missing scan file and an empty session are bad input too.
+  std::filesystem::remove(d.file("session/scan_000.pcd"));
+  EXPECT_EQ(run("map --quiet " + d.file("session") + " -o " + d.file("out")).exit_code, 2);
+  test::writeText(d.file("session/session.json"), R"({"format": "kitchenmap-session/1", "units": "m", "scans": []})");
+  EXPECT_EQ(run("map --quiet " + d.file("session") + " -o " + d.file("out")).exit_code, 2);
+  EXPECT_EQ(test::readText(d.file("out/semantic_map.json")), "previous");
+  for (const auto& entry : std::filesystem::directory_iterator(d.path()))
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+}
+
 TEST(Cli, AcquireTheDemoSession) {
   test::ScratchDir d;
   const Outcome o = run("acquire -q -o " + d.file("out"));

@@ -1,0 +1,84 @@
+// map: the whole pipeline on a recorded session (formats.md section 3), or on the embedded demo
+// session when SESSION is omitted.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "apps/registration_options.h"
+#include "core/pose_json.h"
+#include "semantic_map/map_job.h"
+
+namespace kitchenmap::app {
+namespace {
+
+struct MapOptions {
+  std::string session, out;
+  bool json = false, no_classify = false;
+  MapParams map;
+  CommonOptions common;
+};
+
+nlohmann::json effectiveConfig(const MapOptions& o) {
+  const MapParams& m = o.map;
+  const EnvironmentParams& e = m.environment;
+  return {{"trust_poses", m.merge.trust_poses}, {"model_voxel", m.merge.model_voxel},
+          {"model_normal_radius", m.merge.model_normal_radius}, {"neighbours", m.merge.neighbours},
+          {"loop_closures", m.merge.loop_closures}, {"prior_weight", m.merge.prior_weight},
+          {"registration_voxel", m.merge.registration.voxel}, {"up", vectorToJson(e.support.up)},
+          {"min_table_height", e.support.min_table_height}, {"max_table_height", e.support.max_table_height},
+          {"min_front_width", e.fronts.min_width}, {"max_front_width", e.fronts.max_width},
+          {"min_front_height", e.fronts.min_height}, {"max_front_height", e.fronts.max_height},
+          {"object_model", m.object_model}, {"obstacle_resolution", m.obstacle_resolution}, {"threads", o.common.threads}};
+}
+
+void printTimings(const MapResult& r) {
+  std::fprintf(stderr, "%-26s %8s\n", "stage", "seconds");
+  for (const auto& [stage, s] : r.timings) std::fprintf(stderr, "%-26s %8.2f\n", stage.c_str(), s);
+}
+
+}  // namespace
+
+void addMapCommand(CLI::App& app, Run& run) {
+  auto o = std::make_shared<MapOptions>();
+  o->map.object_model = defaultObjectModel();
+  CLI::App* sub = app.add_subcommand("map", "The whole pipeline: a session (default: the embedded demo session) to a semantic map in OUT/");
+  sub->add_option("SESSION", o->session, "Session directory (default: the demo session in data/)");
+  sub->add_option("-o,--out", o->out, "Output directory (replaced as a whole when the run succeeds)")->required();
+  sub->add_option("--model", o->map.object_model, "Object classifier model file (from train)")->capture_default_str();
+  sub->add_flag("--no-classify", o->no_classify, "Leave the objects' class unknown");
+  sub->add_flag("--trust-poses", o->map.merge.trust_poses, "When every scan has a sensor pose, use those poses without registering");
+  sub->add_option("--model-voxel", o->map.merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
+  sub->add_option("--obstacle-resolution", o->map.obstacle_resolution, "OctoMap leaf size in metres")->capture_default_str();
+  sub->add_option("--min-table-height", o->map.environment.support.min_table_height, "Tables: lowest top above the ground (m)")->capture_default_str();
+  sub->add_option("--max-table-height", o->map.environment.support.max_table_height, "Tables: highest top above the ground (m)")->capture_default_str();
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  addRegistrationOptions(*sub, o->map.merge.registration);
+  addCommonOptions(*sub, o->common);
+  onChosen(*sub, o->common, run, [o] {
+    const std::string session_dir = o->session.empty() ? defaultSessionDirectory() : o->session;
+    if (o->no_classify) o->map.object_model.clear();
+    o->map.seed = o->common.seed;
+    o->map.threads = o->common.threads;
+    const Session session = readSession(session_dir);
+    const MapResult r = buildMap(session, o->map, effectiveConfig(*o), session_dir);
+    writeMapOutputs(o->out, r, o->map);
+    if (!o->common.quiet) {
+      for (const std::string& l : r.left_out) std::fprintf(stderr, "kitchenmap: %s, left out of the map\n", l.c_str());
+      printTimings(r);
+    }
+    std::size_t fronts = 0;
+    for (const auto& f : r.map["furniture"]) fronts += f.contains("front");
+    nlohmann::json timings = nlohmann::json::object();
+    for (const auto& [stage, s] : r.timings) timings[stage] = s;
+    printFigures({{"out", o->out}, {"scans", r.merged.scans.size()}, {"left_out", r.left_out.size()}, {"fronts", fronts},
+                  {"tables", r.environment.tables.size()}, {"objects", r.environment.objects.size()}, {"frame", r.map["frame"]},
+                  {"seconds", timings}},
+                 o->json);
+    return static_cast<int>(kSuccess);
+  });
+}
+
+}  // namespace kitchenmap::app

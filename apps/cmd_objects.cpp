@@ -1,0 +1,182 @@
+// Object classification (formats.md section 3): make-meshes (procedural training meshes), train
+// (a classifier from DIR/<class>/ meshes) and classify (one object's points).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "classification/model_file.h"
+#include "classification/procedural_meshes.h"
+#include "classification/training.h"
+#include "core/atomic_file.h"
+#include "core/cloud_io.h"
+#include "core/errors.h"
+#include "core/progress.h"
+
+namespace kitchenmap::app {
+namespace {
+namespace fs = std::filesystem;
+
+struct MakeMeshesOptions {
+  std::string out;
+  int per_class = 20;
+  bool json = false;
+  CommonOptions common;
+};
+
+struct TrainOptions {
+  std::vector<std::string> dirs;
+  std::string out, classifier = "svm", up = "auto";
+  double scale = 0;
+  int folds = 5;
+  bool json = false;
+  SampleParams sampling;
+  FeatureParams features;
+  CommonOptions common;
+};
+
+struct ClassifyOptions {
+  std::string model, cloud;
+  bool json = false;
+  CommonOptions common;
+};
+
+std::unique_ptr<Classifier> makeClassifier(const std::string& kind, const SvmParams& svm) {
+  if (kind == "svm") return makeSvmClassifier(svm);
+  if (kind == "knn") return makeKnnClassifier();
+  if (kind == "naive_bayes") return makeNaiveBayesClassifier();
+  throw InputError("--classifier", "unknown classifier '" + kind + "' (svm, knn, naive_bayes)");
+}
+
+void printConfusion(const Confusion& c) {
+  std::fprintf(stderr, "confusion matrix (rows: true class, columns: predicted), accuracy %.3f\n%12s", c.accuracy(), "");
+  for (const std::string& name : c.classes) std::fprintf(stderr, " %8.8s", name.c_str());
+  std::fprintf(stderr, "\n");
+  for (std::size_t t = 0; t < c.classes.size(); ++t) {
+    std::fprintf(stderr, "%12.12s", c.classes[t].c_str());
+    for (int n : c.counts[t]) std::fprintf(stderr, " %8d", n);
+    std::fprintf(stderr, "\n");
+  }
+}
+
+// The classifier with the parameters `trained` chose, for the cross-validation folds.
+std::function<std::unique_ptr<Classifier>()> sameKind(const std::string& kind, const Classifier& trained, std::uint64_t seed) {
+  SvmParams chosen;
+  chosen.seed = seed;
+  if (kind == "svm") {
+    chosen.c_grid = {trained.trainingReport().at("c").get<double>()};
+    chosen.gamma_grid = {trained.trainingReport().at("gamma").get<double>()};
+  }
+  return [kind, chosen] { return makeClassifier(kind, chosen); };
+}
+
+int train(TrainOptions& o) {
+  o.sampling.seed = o.features.seed = o.common.seed;
+  if (o.up == "y") o.sampling.normalisation.up = sim::MeshNormalisation::Up::Y;
+  else if (o.up == "z") o.sampling.normalisation.up = sim::MeshNormalisation::Up::Z;
+  else if (o.up != "auto") throw InputError("--up", "expected auto, y or z");
+  o.sampling.normalisation.scale = o.scale;
+  const std::vector<MeshFile> meshes = findTrainingMeshes(o.dirs);
+  const LabelledSet set = trainingSet(meshes, o.sampling, o.features, o.common.threads);
+  SvmParams svm;
+  svm.seed = o.common.seed;
+  svm.folds = o.folds;
+  ObjectModel model;
+  model.features = o.features;
+  model.classifier = makeClassifier(o.classifier, svm);
+  {
+    Progress progress("train " + o.classifier, 1);
+    model.classifier->train(set);
+  }
+  Confusion confusion;
+  {
+    Progress progress("cross-validation over meshes", 1);
+    confusion = crossValidate(set, o.folds, sameKind(o.classifier, *model.classifier, o.common.seed));
+  }
+  model.training = {{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
+                    {"directories", o.dirs}, {"classifier", model.classifier->trainingReport()},
+                    {"cross_validation_over_meshes", confusion.toJson()}};
+  writeObjectModel(o.out, model);
+  if (!o.common.quiet) printConfusion(confusion);
+  printFigures({{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
+                {"accuracy", confusion.accuracy()}, {"classifier", model.classifier->trainingReport()}},
+               o.json);
+  return kSuccess;
+}
+
+}  // namespace
+
+void addMakeMeshesCommand(CLI::App& app, Run& run) {
+  auto o = std::make_shared<MakeMeshesOptions>();
+  CLI::App* sub = app.add_subcommand("make-meshes", "Procedural training meshes of the default classes, as DIR/<class>/*.ply");
+  sub->add_option("-o,--out", o->out, "Directory to write")->required();
+  sub->add_option("--per-class", o->per_class, "Meshes per class")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  addCommonOptions(*sub, o->common);
+  onChosen(*sub, o->common, run, [o] {
+    std::size_t written = 0;
+    Progress progress("make-meshes", defaultClasses().size() * std::size_t(o->per_class));
+    for (std::size_t c = 0; c < defaultClasses().size(); ++c) {
+      const std::string& cls = defaultClasses()[c];
+      const fs::path dir = fs::path(o->out) / cls;
+      ensureDirectory(dir.string());
+      for (int k = 0; k < o->per_class; ++k) {
+        Random random(o->common.seed, c * 100000 + std::size_t(k));
+        char name[32];
+        std::snprintf(name, sizeof name, "%s_%03d.ply", cls.c_str(), k);
+        sim::writePlyMesh((dir / name).string(), makeKitchenware(cls, random));
+        ++written;
+        progress.advance();
+      }
+    }
+    printFigures({{"classes", defaultClasses()}, {"meshes", written}}, o->json);
+    return static_cast<int>(kSuccess);
+  });
+}
+
+void addTrainCommand(CLI::App& app, Run& run) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* sub = app.add_subcommand("train", "Trains the object classifier from MESH_DIR/<class>/*.{obj,ply,off,stl}");
+  sub->add_option("MESH_DIR", o->dirs, "Directories of class folders (classes merged by folder name)")->required();
+  sub->add_option("-o,--out", o->out, "Model file to write")->required();
+  sub->add_option("--classifier", o->classifier, "svm, knn or naive_bayes")->capture_default_str();
+  sub->add_option("--views", o->sampling.views, "Partial views per mesh and noise level")->capture_default_str();
+  sub->add_option("--step", o->sampling.step, "Metres between sampled points")->capture_default_str();
+  sub->add_option("--noise", o->sampling.noise, "Gaussian noise sigmas in metres, one sample set each")->capture_default_str();
+  sub->add_option("--up", o->up, "Up axis of the meshes: auto, y or z")->capture_default_str();
+  sub->add_option("--scale", o->scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
+  sub->add_option("--folds", o->folds, "Cross-validation folds (over meshes for the confusion matrix)")->capture_default_str();
+  sub->add_option("--pairs", o->features.pairs, "Point pairs per object histogram")->capture_default_str();
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  addCommonOptions(*sub, o->common);
+  onChosen(*sub, o->common, run, [o] { return train(*o); });
+}
+
+void addClassifyCommand(CLI::App& app, Run& run) {
+  auto o = std::make_shared<ClassifyOptions>();
+  CLI::App* sub = app.add_subcommand("classify", "Classifies one object's points (z up, metres) with a trained model");
+  sub->add_option("MODEL", o->model, "Model file from train")->required();
+  sub->add_option("CLOUD", o->cloud, "The object's points")->required();
+  sub->add_flag("--json", o->json, "Print {class, probability, ranking} on stdout");
+  addCommonOptions(*sub, o->common);
+  onChosen(*sub, o->common, run, [o] {
+    const ObjectModel model = readObjectModel(o->model);
+    const CloudData data = readCloud(o->cloud);
+    if (data.size() < 10) throw InputError(o->cloud, "fewer than 10 points: nothing to classify");
+    const Ranking r = classifyPoints(model, data.cloud);
+    nlohmann::json ranking = nlohmann::json::array();
+    for (const auto& [cls, p] : r.classes) ranking.push_back({cls, p});
+    if (o->json) {
+      std::printf("%s\n", nlohmann::json({{"class", r.best()}, {"probability", r.probability()}, {"ranking", ranking}}).dump().c_str());
+    } else {
+      std::printf("%s\n", r.best().c_str());
+      std::printf("probability: %.4f\n", r.probability());
+      if (r.classes.size() > 1) std::printf("runner-up: %s %.4f\n", r.classes[1].first.c_str(), r.classes[1].second);
+    }
+    return static_cast<int>(kSuccess);
+  });
+}
+
+}  // namespace kitchenmap::app

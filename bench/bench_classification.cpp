@@ -1,0 +1,137 @@
+// Object classification: trained only on procedural meshes, tested on partial views of the real
+// meshes in ../shared/data/meshes/; SVM beside k-NN and naive Bayes on the same split; feature
+// timing beside PCL's PFH and FPFH on the same points.
+//
+//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2]
+//
+// Training: `make-meshes` shapes (per-class meshes per class), sampled as `train` samples them.
+// Test: for each real mesh, `views` partial views from random viewpoints above the horizon with
+// 1 mm range noise. Also: cross-validated accuracy (folds over meshes) when the real meshes are
+// added to training.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/pfh.h>
+#include <pcl/search/kdtree.h>
+
+#include "bench/timing.h"
+#include "classification/model_file.h"
+#include "classification/procedural_meshes.h"
+#include "classification/training.h"
+#include "core/atomic_file.h"
+#include "core/normals.h"
+
+namespace {
+using namespace kitchenmap;
+namespace fs = std::filesystem;
+
+void printConfusion(const char* label, const Confusion& c) {
+  std::printf("  %s: accuracy %.3f\n  %10s", label, c.accuracy(), "");
+  for (const auto& name : c.classes) std::printf(" %7.7s", name.c_str());
+  std::printf("\n");
+  for (std::size_t t = 0; t < c.classes.size(); ++t) {
+    std::printf("  %10.10s", c.classes[t].c_str());
+    for (int n : c.counts[t]) std::printf(" %7d", n);
+    std::printf("\n");
+  }
+}
+
+// Partial views of each real mesh, labelled with their folder's class.
+LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std::string>& classes, int views,
+                      const FeatureParams& features, std::vector<Cloud>* clouds) {
+  LabelledSet set;
+  set.classes = classes;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const sim::TriangleMesh mesh = sim::readMeshStanding(meshes[m].path);
+    Random random(77, m);
+    ViewParams view;
+    view.noise = 0.001;
+    for (int v = 0; v < views; ++v) {
+      const Cloud cloud = partialView(mesh, view, random);
+      set.features.push_back(objectFeatures(cloud, features));
+      set.labels.push_back(int(std::find(classes.begin(), classes.end(), meshes[m].cls) - classes.begin()));
+      set.groups.push_back(int(m));
+      if (clouds) clouds->push_back(cloud);
+    }
+  }
+  return set;
+}
+
+// Our histogram of one object against PCL's PFH (all points, 5 subdivisions) and FPFH (OMP).
+void compareFeatureTimes(const std::vector<Cloud>& clouds, const FeatureParams& features, const Classifier& svm, int threads) {
+  double ours = 0, pfh = 0, fpfh = 0;
+  std::size_t points = 0;
+  for (const Cloud& c : clouds) {
+    points += c.size();
+    ours += bench::secondsOf([&] { svm.probabilities(objectFeatures(c, features)); });
+    Cloud::Ptr cloud(new Cloud(c));
+    NormalParams normals;
+    normals.radius = features.normal_radius;
+    estimateNormals(*cloud, normals);
+    pcl::PointCloud<pcl::PFHSignature125> pfh_out;
+    pcl::PFHEstimation<Point, Point, pcl::PFHSignature125> pfh_est;
+    pfh_est.setInputCloud(cloud);
+    pfh_est.setInputNormals(cloud);
+    pfh_est.setSearchMethod(pcl::search::KdTree<Point>::Ptr(new pcl::search::KdTree<Point>));
+    pfh_est.setRadiusSearch(0.02);
+    pfh += bench::secondsOf([&] { pfh_est.compute(pfh_out); });
+    pcl::PointCloud<pcl::FPFHSignature33> fpfh_out;
+    pcl::FPFHEstimationOMP<Point, Point, pcl::FPFHSignature33> fpfh_est(threads);
+    fpfh_est.setInputCloud(cloud);
+    fpfh_est.setInputNormals(cloud);
+    fpfh_est.setSearchMethod(pcl::search::KdTree<Point>::Ptr(new pcl::search::KdTree<Point>));
+    fpfh_est.setRadiusSearch(0.02);
+    fpfh += bench::secondsOf([&] { fpfh_est.compute(fpfh_out); });
+  }
+  const double n = double(clouds.size());
+  std::printf("  per object (%.0f points on average): our normals + histograms + SVM %.1f ms; PCL PFHEstimation (r = 2 cm, "
+              "every point) %.1f ms, FPFHEstimationOMP %.1f ms (normals given): ratios %.2f and %.2f\n",
+              double(points) / n, 1000 * ours / n, 1000 * pfh / n, 1000 * fpfh / n, ours / pfh, ours / fpfh);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int per_class = 20, views = 10, threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--per-class")) per_class = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+  }
+  const std::string root = (fs::temp_directory_path() / "kitchenmap_bench_classification").string();
+  for (std::size_t c = 0; c < defaultClasses().size(); ++c) {
+    ensureDirectory(root + "/" + defaultClasses()[c]);
+    for (int k = 0; k < per_class; ++k) {
+      Random random(1, c * 100000 + std::size_t(k));
+      sim::writePlyMesh(root + "/" + defaultClasses()[c] + "/" + std::to_string(k) + ".ply", makeKitchenware(defaultClasses()[c], random));
+    }
+  }
+  const FeatureParams features;
+  const SampleParams sampling;
+  const LabelledSet procedural = trainingSet(findTrainingMeshes({root}), sampling, features, threads);
+  const std::vector<MeshFile> real_meshes = findTrainingMeshes({KITCHENMAP_SHARED_DATA "/meshes"});
+  std::vector<Cloud> clouds;
+  const LabelledSet real = realViews(real_meshes, procedural.classes, views, features, &clouds);
+  std::printf("trained on %zu samples of %d procedural meshes per class; tested on %zu partial views of %zu real meshes\n",
+              procedural.features.size(), per_class, real.features.size(), real_meshes.size());
+  std::unique_ptr<Classifier> svm;
+  for (auto make : {+[] { return makeSvmClassifier(); }, +[] { return makeKnnClassifier(); }, +[] { return makeNaiveBayesClassifier(); }}) {
+    std::unique_ptr<Classifier> c = make();
+    const double seconds = bench::secondsOf([&] { c->train(procedural); });
+    std::printf("%s (trained in %.1f s) %s\n", c->name().c_str(), seconds, c->trainingReport().dump().c_str());
+    printConfusion("real meshes, partial views", confusionOf(*c, real));
+    if (c->name() == "svm") svm = std::move(c);
+  }
+  // The real meshes' own samples added to training: cross-validated over meshes.
+  LabelledSet both = trainingSet(findTrainingMeshes({root, KITCHENMAP_SHARED_DATA "/meshes"}), sampling, features, threads);
+  SvmParams chosen;
+  chosen.c_grid = {svm->trainingReport().at("c").get<double>()};
+  chosen.gamma_grid = {svm->trainingReport().at("gamma").get<double>()};
+  printConfusion("svm, procedural + real meshes, 5-fold cross-validation over meshes",
+                 crossValidate(both, 5, [&] { return makeSvmClassifier(chosen); }));
+  compareFeatureTimes(clouds, features, *svm, threads);
+  fs::remove_all(root);
+  return 0;
+}

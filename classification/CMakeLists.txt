@@ -1,0 +1,14 @@
+# classification: object modelling (Rusu et al., section V): procedural and real meshes sampled
+# as a sensor sees them, point-pair feature histograms, and classifiers (libsvm SVM, k-NN, naive
+# Bayes) with their model file.
+add_library(kitchenmap_classification
+  classifiers.cpp
+  mesh_sampling.cpp
+  model_file.cpp
+  object_features.cpp
+  pair_features.cpp
+  procedural_meshes.cpp
+  training.cpp
+)
+target_link_libraries(kitchenmap_classification PUBLIC kitchenmap_simulation nlohmann_json::nlohmann_json
+  PRIVATE svm OpenMP::OpenMP_CXX)

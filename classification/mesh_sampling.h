@@ -1,0 +1,31 @@
+#pragma once
+// Point clouds sampled from meshes for training (Rusu et al., section V): points spread evenly
+// over every triangle at a constant step, and partial views ray-cast from viewpoints above the
+// horizon (a robot sees one side of an object), each with zero-mean Gaussian noise.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/cloud.h"
+#include "core/random.h"
+#include "simulation/mesh.h"
+
+namespace kitchenmap {
+
+// Points on every triangle, about one per step^2 of area (fractional counts drawn at random), with
+// Gaussian noise of sigma `noise` along the face normal; normals unset.
+Cloud sampleSurface(const sim::TriangleMesh& mesh, double step, double noise, Random& random);
+
+struct ViewParams {
+  double distance = 1.0;            // metres from the object's centre to the sensor
+  double min_elevation_deg = 10, max_elevation_deg = 70;  // above the horizon
+  double step = 0.004;              // metres between neighbouring rays at the object
+  double noise = 0.0;               // metres: range noise sigma
+};
+
+// What a sensor at a random azimuth and elevation sees of the mesh (first hits), in the mesh's
+// frame, with range noise; normals unset.
+Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& params, Random& random);
+
+}  // namespace kitchenmap

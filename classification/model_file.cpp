@@ -1,0 +1,40 @@
+#include "classification/model_file.h"
+
+#include <algorithm>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
+
+namespace kitchenmap {
+namespace {
+constexpr const char* kFormat = "kitchenmap-classifier/1";
+}
+
+void writeObjectModel(const std::string& path, const ObjectModel& model) {
+  const nlohmann::json j = {{"format", kFormat}, {"features", toJson(model.features)}, {"classifier", model.classifier->toJson()},
+                            {"training", model.training}};
+  writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
+}
+
+ObjectModel readObjectModel(const std::string& path) {
+  const nlohmann::json j = readJsonObject(path);
+  if (j.value("format", "") != kFormat) throw InputError(path, std::string("not a classifier model (format ") + kFormat + ")");
+  if (!j.contains("features") || !j.contains("classifier")) throw InputError(path, "model without features or classifier");
+  ObjectModel m;
+  m.features = featureParamsFromJson(j["features"], path);
+  m.classifier = readClassifier(j["classifier"], path);
+  m.training = j.value("training", nlohmann::json::object());
+  return m;
+}
+
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points) {
+  const std::vector<double> p = model.classifier->probabilities(objectFeatures(points, model.features));
+  const std::vector<std::string>& classes = model.classifier->classes();
+  Ranking r;
+  for (std::size_t k = 0; k < p.size(); ++k) r.classes.push_back({classes[k], p[k]});
+  std::stable_sort(r.classes.begin(), r.classes.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return r;
+}
+
+}  // namespace kitchenmap

@@ -1,0 +1,34 @@
+#pragma once
+// The classifier model file: everything needed to classify - format version, class names, the
+// feature parameters, the feature scaling and the learnt classifier - plus how it was trained.
+// JSON, written atomically.
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "classification/classifiers.h"
+#include "classification/object_features.h"
+
+namespace kitchenmap {
+
+struct ObjectModel {
+  FeatureParams features;
+  std::unique_ptr<Classifier> classifier;
+  nlohmann::json training = nlohmann::json::object();  // meshes, samples, figures, confusion matrix
+};
+
+struct Ranking {
+  std::vector<std::pair<std::string, double>> classes;  // by falling probability
+  const std::string& best() const { return classes.front().first; }
+  double probability() const { return classes.front().second; }
+};
+
+void writeObjectModel(const std::string& path, const ObjectModel& model);
+// InputError naming the file when it is missing, not a model, or of another format version.
+ObjectModel readObjectModel(const std::string& path);
+
+// The classes for an object's points, most probable first.
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points);
+
+}  // namespace kitchenmap

@@ -1,0 +1,156 @@
+#include "classification/object_features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include "classification/pair_features.h"
+#include "core/errors.h"
+#include "core/normals.h"
+#include "core/random.h"
+
+namespace kitchenmap {
+namespace {
+
+int binOf(double value, double lo, double hi, int bins) {
+  return std::clamp(int(std::floor((value - lo) / (hi - lo) * bins)), 0, bins - 1);
+}
+
+// Every k-th point, so that at most `max_points` remain.
+Cloud thinned(const Cloud& points, int max_points) {
+  const std::size_t stride = (points.size() + std::size_t(max_points) - 1) / std::size_t(max_points);
+  if (stride <= 1) return points;
+  Cloud out;
+  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+  return out;
+}
+
+void orientNormals(Cloud& cloud, const NormalParams& p) {
+  estimateNormals(cloud, p);
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  for (const Point& q : cloud) centroid += q.getVector3fMap();
+  centroid /= float(cloud.size());
+  for (Point& q : cloud)
+    if (q.getNormalVector3fMap().dot(q.getVector3fMap() - centroid) < 0) q.getNormalVector3fMap() *= -1;
+}
+
+void pairHistogram(const Cloud& cloud, const FeatureParams& p, double diagonal, double* out) {
+  std::vector<std::uint32_t> usable;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i)
+    if (cloud[i].getNormalVector3fMap().allFinite()) usable.push_back(i);
+  if (usable.size() < 2) return;
+  Random random(p.seed, cloud.size());
+  const int a = p.angle_bins;
+  double total = 0;
+  for (int k = 0; k < p.pairs; ++k) {
+    const Point& s = cloud[usable[random.next() % usable.size()]];
+    const Point& t = cloud[usable[random.next() % usable.size()]];
+    const auto f = pairFeatures(s.getVector3fMap().cast<double>(), s.getNormalVector3fMap().cast<double>(),
+                                t.getVector3fMap().cast<double>(), t.getNormalVector3fMap().cast<double>());
+    if (!f) continue;
+    const int index = ((binOf((*f)[0], 0, diagonal, p.distance_bins) * a + binOf((*f)[1], -1, 1, a)) * a +
+                       binOf((*f)[2], -M_PI, M_PI, a)) * a + binOf((*f)[3], -1, 1, a);
+    out[index] += 1;
+    total += 1;
+  }
+  if (total > 0)
+    for (std::size_t i = 0; i < std::size_t(p.distance_bins) * a * a * a; ++i) out[i] /= total;
+}
+
+// The extents of the points seen from above along their principal axes, larger first.
+Eigen::Vector2d footprintExtents(const Cloud& cloud) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Point& q : cloud) mean += Eigen::Vector2d(q.x, q.y);
+  mean /= double(cloud.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Point& q : cloud) {
+    const Eigen::Vector2d d = Eigen::Vector2d(q.x, q.y) - mean;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
+  for (const Point& q : cloud) {
+    const Eigen::Vector2d a = solver.eigenvectors().transpose() * (Eigen::Vector2d(q.x, q.y) - mean);
+    lo = lo.cwiseMin(a), hi = hi.cwiseMax(a);
+  }
+  const Eigen::Vector2d e = hi - lo;
+  return {std::max(e.x(), e.y()), std::min(e.x(), e.y())};
+}
+
+// Hue in [0, 1) of an sRGB colour (0 for greys).
+double hueOf(const Point& q) {
+  const double r = q.r / 255.0, g = q.g / 255.0, b = q.b / 255.0;
+  const double hi = std::max({r, g, b}), lo = std::min({r, g, b});
+  if (hi - lo < 1e-6) return 0;
+  double h = hi == r ? (g - b) / (hi - lo) : hi == g ? 2 + (b - r) / (hi - lo) : 4 + (r - g) / (hi - lo);
+  h /= 6;
+  return h < 0 ? h + 1 : h;
+}
+
+}  // namespace
+
+std::size_t FeatureParams::size() const {
+  return std::size_t(distance_bins) * angle_bins * angle_bins * angle_bins + curvature_bins + (color ? hue_bins : 0) + 3;
+}
+
+nlohmann::json toJson(const FeatureParams& p) {
+  return {{"pairs", p.pairs}, {"distance_bins", p.distance_bins}, {"angle_bins", p.angle_bins},
+          {"curvature_bins", p.curvature_bins}, {"max_curvature", p.max_curvature}, {"hue_bins", p.hue_bins},
+          {"color", p.color}, {"normal_radius", p.normal_radius}, {"max_points", p.max_points}, {"seed", p.seed}};
+}
+
+FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& source) {
+  FeatureParams p;
+  try {
+    p.pairs = j.at("pairs").get<int>();
+    p.distance_bins = j.at("distance_bins").get<int>();
+    p.angle_bins = j.at("angle_bins").get<int>();
+    p.curvature_bins = j.at("curvature_bins").get<int>();
+    p.max_curvature = j.at("max_curvature").get<double>();
+    p.hue_bins = j.at("hue_bins").get<int>();
+    p.color = j.at("color").get<bool>();
+    p.normal_radius = j.at("normal_radius").get<double>();
+    p.max_points = j.at("max_points").get<int>();
+    p.seed = j.at("seed").get<std::uint64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source, std::string("feature parameters: ") + e.what());
+  }
+  if (p.pairs < 1 || p.distance_bins < 1 || p.angle_bins < 1 || p.curvature_bins < 1 || p.hue_bins < 1 || p.max_points < 10 ||
+      !(p.normal_radius > 0) || !(p.max_curvature > 0))
+    throw InputError(source, "feature parameters out of range");
+  return p;
+}
+
+std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) {
+  std::vector<double> out(p.size(), 0.0);
+  if (points.size() < 10) return out;
+  Cloud cloud = thinned(points, p.max_points);
+  NormalParams normals;
+  normals.radius = p.normal_radius;
+  normals.threads = 1;  // objects are classified in parallel by the caller
+  orientNormals(cloud, normals);
+  Eigen::AlignedBox3d box;
+  for (const Point& q : cloud) box.extend(q.getVector3fMap().cast<double>());
+  pairHistogram(cloud, p, box.sizes().norm(), out.data());
+  double* second = out.data() + std::size_t(p.distance_bins) * p.angle_bins * p.angle_bins * p.angle_bins;
+  std::size_t curved = 0, coloured = 0;
+  for (const Point& q : cloud) {
+    if (std::isfinite(q.curvature)) second[binOf(q.curvature, 0, p.max_curvature, p.curvature_bins)] += 1, ++curved;
+    if (p.color) second[p.curvature_bins + binOf(hueOf(q), 0, 1, p.hue_bins)] += 1, ++coloured;
+  }
+  for (int k = 0; k < p.curvature_bins; ++k) second[k] /= std::max<std::size_t>(1, curved);
+  if (p.color)
+    for (int k = 0; k < p.hue_bins; ++k) second[p.curvature_bins + k] /= std::max<std::size_t>(1, coloured);
+  // Upright size: height, and the footprint's larger and smaller side along its main axes, in
+  // decimetres.
+  double* size = second + p.curvature_bins + (p.color ? p.hue_bins : 0);
+  const Eigen::Vector2d footprint = footprintExtents(cloud);
+  size[0] = 10 * box.sizes().z();
+  size[1] = 10 * footprint.x();
+  size[2] = 10 * footprint.y();
+  return out;
+}
+
+}  // namespace kitchenmap

@@ -1,0 +1,42 @@
+#pragma once
+// Training data from meshes (Rusu et al., section V): every mesh of DIR/<class>/ is normalised to
+// stand upright in metres, sampled over its whole surface and seen in partial views from random
+// viewpoints above the horizon, at several noise levels, and each sample's features computed as
+// for a real scan's object.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "classification/classifiers.h"
+#include "classification/mesh_sampling.h"
+#include "classification/object_features.h"
+#include "simulation/mesh_io.h"
+
+namespace kitchenmap {
+
+struct MeshFile {
+  std::string cls, path;
+};
+
+// Every mesh file (.obj, .ply, .off, .stl) in DIR/<class>/ for each directory, classes merged by
+// folder name, sorted by class then path. InputError when a directory is missing or holds none.
+std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs);
+
+struct SampleParams {
+  std::vector<double> noise = {0.0, 0.001, 0.003};  // metres: Gaussian noise sigmas, one sample set each
+  int views = 3;                   // partial views per mesh and noise level (plus one whole-surface sample)
+  double step = 0.004;             // metres between points
+  ViewParams view;                 // distance and elevations of the partial views
+  sim::MeshNormalisation normalisation;
+  std::uint64_t seed = 1;
+};
+
+// The samples of the meshes with their features, class labels in the order of first appearance
+// (sorted class names). Parallel over meshes; deterministic for the seed.
+LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams& sampling, const FeatureParams& features,
+                        int threads = 0);
+
+// The point clouds sampled from one mesh (in the order trainingSet uses).
+std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SampleParams& params, std::uint64_t item);
+
+}  // namespace kitchenmap

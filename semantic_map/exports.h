@@ -1,0 +1,23 @@
+#pragma once
+// The exports planners read beside semantic_map.json: the obstacle OctoMap, the URDF of the
+// furniture that moves, a top-down plan of the map, and a report for people.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/cloud.h"
+
+namespace kitchenmap {
+
+// The occupied space of `points` (all but `skip[i]`) as an OctoMap binary tree (.bt), atomically.
+void writeObstacleOctomap(const std::string& path, const Cloud& points, const std::vector<bool>& skip, double resolution);
+
+// A URDF robot "kitchen": a fixed base, each table/counter a fixed box link, each door a link on a
+// revolute joint about its hinge and each drawer one on a prismatic joint, with their limits.
+std::string kitchenUrdf(const nlohmann::json& map);
+
+// The map seen from above: tables and shelves, fronts with their class and opening direction,
+// objects with their class, and the sensor path; SVG.
+std::string planSvg(const nlohmann::json& map);
+
+}  // namespace kitchenmap

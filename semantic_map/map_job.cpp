@@ -1,0 +1,223 @@
+#include "semantic_map/map_job.h"
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+#include "core/cloud_io.h"
+#include "core/errors.h"
+#include "core/pose_json.h"
+#include "semantic_map/exports.h"
+#include "semantic_map/map_document.h"
+
+namespace kitchenmap {
+namespace fs = std::filesystem;
+namespace {
+
+// Formats.md section 2 class codes of model.pcd's `label`.
+enum LabelCode { kUnassigned = 0, kFloor = 1, kCabinet = 3, kDrawer = 4, kShelf = 5, kTable = 6, kObject = 8 };
+
+template <typename Work>
+void timed(MapResult& r, const std::string& stage, Work work) {
+  const auto begin = std::chrono::steady_clock::now();
+  work();
+  r.timings.push_back({stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()});
+}
+
+void transformCloud(Cloud& cloud, const Eigen::Isometry3d& t) {
+  const Eigen::Matrix3f r = t.linear().cast<float>();
+  const Eigen::Vector3f o = t.translation().cast<float>();
+  for (Point& p : cloud) {
+    p.getVector3fMap() = r * p.getVector3fMap() + o;
+    p.getNormalVector3fMap() = r * p.getNormalVector3fMap();
+  }
+}
+
+// Without any known pose the model is in scan 0's sensor frame (x right, y down, z forward).
+// Formats.md: the map frame is then scan 0's frame turned so that +z is up (the ground's normal)
+// with its origin on the ground below scan 0's sensor.
+Eigen::Isometry3d levelledFrame(const Cloud& model, const MapParams& params) {
+  SupportParams support = params.environment.support;
+  support.up = -Eigen::Vector3d::UnitY();
+  support.planes.max_tilt_deg = 30;  // the sensor's roll and pitch are unknown
+  const SupportScene scene = findSupportSurfaces(model, support);
+  if (!scene.ground) return Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));  // y down -> z up
+  const Eigen::Vector3d n = scene.ground->head<3>();
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d below_sensor = -(*scene.ground)[3] * n;  // the sensor (origin) projected onto the ground
+  t.translation() = -(t.linear() * below_sensor);
+  return t;
+}
+
+void levelIfNeeded(MapResult& r, const MapParams& params) {
+  if (r.merged.world_frame) return;
+  const Eigen::Isometry3d t = levelledFrame(r.merged.model.cloud, params);
+  transformCloud(r.merged.model.cloud, t);
+  if (r.merged.open_model) transformCloud(r.merged.open_model->cloud, t);
+  for (MergedScan& s : r.merged.scans) s.pose = t * s.pose;
+}
+
+nlohmann::json scansJson(const MergeResult& merged) {
+  nlohmann::json scans = nlohmann::json::array();
+  for (const MergedScan& s : merged.scans)
+    scans.push_back({{"file", s.entry.file}, {"pose", poseToJson(s.pose)}, {"status", statusName(s.status)},
+                     {"fitness", s.fitness}, {"rmse", s.rmse}, {"state", s.entry.state == FrontState::Open ? "open" : "closed"}});
+  return scans;
+}
+
+void classifyObjects(MapResult& r, const MapParams& params) {
+  if (params.object_model.empty()) return;
+  const ObjectModel model = readObjectModel(params.object_model);
+  for (const ObjectCandidate& o : r.environment.objects) {
+    Cloud points;
+    for (std::uint32_t i : o.points) points.push_back(r.merged.model.cloud[i]);
+    r.object_classes.push_back(classifyPoints(model, points));
+  }
+}
+
+nlohmann::json mapDocument(const MapResult& r, const MapParams& params, const nlohmann::json& config, const std::string& session) {
+  nlohmann::json map = environmentDocument(r.environment, {session, params.seed, config});
+  map["frame"] = r.merged.world_frame ? "world" : "scan_0_levelled";
+  map["scans"] = scansJson(r.merged);
+  for (std::size_t k = 0; k < r.object_classes.size(); ++k) {
+    nlohmann::json ranking = nlohmann::json::array();
+    for (const auto& [cls, p] : r.object_classes[k].classes) ranking.push_back({cls, p});
+    map["objects"][k]["class"] = r.object_classes[k].best();
+    map["objects"][k]["confidence"] = r.object_classes[k].probability();
+    map["objects"][k]["ranking"] = ranking;
+  }
+  map["obstacles"] = {{"octomap", "obstacles.bt"}, {"resolution", params.obstacle_resolution}};
+  return map;
+}
+
+// Per model point: formats.md's class code and the index into furniture or objects.
+struct PointLabels {
+  std::vector<std::int32_t> label, instance;
+};
+
+PointLabels labelPoints(const MapResult& r) {
+  const Cloud& cloud = r.merged.model.cloud;
+  const EnvironmentModel& e = r.environment;
+  PointLabels l{std::vector<std::int32_t>(cloud.size(), kUnassigned), std::vector<std::int32_t>(cloud.size(), -1)};
+  if (e.ground) {
+    const Eigen::Vector4d g = *e.ground;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (std::abs(g.head<3>().dot(cloud[i].getVector3fMap().cast<double>()) + g[3]) < 0.02) l.label[i] = kFloor;
+  }
+  std::int32_t furniture = 0;
+  const auto mark = [&](const std::vector<std::uint32_t>& points, LabelCode code, std::int32_t instance) {
+    for (std::uint32_t i : points) l.label[i] = code, l.instance[i] = instance;
+  };
+  for (const SupportSurface& t : e.tables) mark(t.points, kTable, furniture++);
+  for (const SupportSurface& s : e.shelves) mark(s.points, kShelf, furniture++);
+  for (const DetectedFront& f : e.fronts) mark(f.points, f.cls == "drawer" ? kDrawer : kCabinet, furniture++);
+  for (std::size_t k = 0; k < e.objects.size(); ++k) mark(e.objects[k].points, kObject, std::int32_t(k));
+  return l;
+}
+
+std::string reportOf(const MapResult& r) {
+  std::ostringstream md;
+  const auto& map = r.map;
+  std::size_t doors = 0, drawers = 0, tables = 0, counters = 0, shelves = 0, observed = 0;
+  for (const auto& f : map["furniture"]) {
+    const std::string cls = f.value("class", "");
+    doors += cls == "cabinet", drawers += cls == "drawer", shelves += cls == "shelf";
+    tables += cls == "table" && f.value("kind", "") == "table", counters += cls == "table" && f.value("kind", "") == "counter";
+    observed += f.contains("articulation") && f["articulation"].value("observed", false);
+  }
+  md << "# kitchenmap report\n\nSession `" << map["provenance"]["session"].get<std::string>() << "`, frame `"
+     << map["frame"].get<std::string>() << "`, seed " << map["provenance"]["seed"] << ".\n\n## Found\n\n"
+     << "- " << doors << " doors and " << drawers << " drawers (" << observed << " seen opening in the open-state scans)\n"
+     << "- " << tables << " tables, " << counters << " counters, " << shelves << " shelves\n"
+     << "- " << map["objects"].size() << " objects on tables:";
+  for (const auto& o : map["objects"]) md << ' ' << o.value("class", "unknown");
+  md << "\n\n## Scans\n\n| scan | state | status | fitness | rmse (mm) |\n|---|---|---|---|---|\n";
+  for (const auto& s : map["scans"])
+    md << "| " << s["file"].get<std::string>() << " | " << s["state"].get<std::string>() << " | " << s["status"].get<std::string>()
+       << " | " << s["fitness"].get<double>() << " | " << 1000 * s["rmse"].get<double>() << " |\n";
+  md << "\n" << (r.left_out.empty() ? std::string("Every scan was merged.\n") : "Left out of the model:\n");
+  for (const std::string& l : r.left_out) md << "- " << l << "\n";
+  md << "\n## Timings\n\n| stage | seconds |\n|---|---|\n";
+  for (const auto& [stage, s] : r.timings) md << "| " << stage << " | " << s << " |\n";
+  return md.str();
+}
+
+// A fresh directory beside `out` whose contents then replace `out` in two renames.
+class DirectoryReplacement {
+ public:
+  explicit DirectoryReplacement(const std::string& out) : out_(out) {
+    const fs::path parent = fs::absolute(out_).parent_path();
+    if (!fs::is_directory(parent)) throw OutputError(out_, "its parent directory does not exist");
+    staging_ = (parent / (fs::path(out_).filename().string() + ".partial-" + std::to_string(::getpid()))).string();
+    fs::remove_all(staging_);
+    if (!fs::create_directories(staging_)) throw OutputError(out_, "cannot create a directory beside it");
+  }
+  ~DirectoryReplacement() {
+    std::error_code ignored;
+    if (!committed_) fs::remove_all(staging_, ignored);
+  }
+  std::string file(const std::string& name) const { return (fs::path(staging_) / name).string(); }
+  void commit() {
+    const std::string previous = staging_ + ".previous";
+    std::error_code ec;
+    if (fs::exists(out_)) fs::rename(out_, previous, ec);
+    if (ec) throw OutputError(out_, "cannot replace: " + ec.message());
+    fs::rename(staging_, out_, ec);
+    if (ec) {
+      fs::rename(previous, out_);
+      throw OutputError(out_, "cannot replace: " + ec.message());
+    }
+    committed_ = true;
+    fs::remove_all(previous, ec);
+  }
+
+ private:
+  std::string out_, staging_;
+  bool committed_ = false;
+};
+
+}  // namespace
+
+MapResult buildMap(const Session& session, const MapParams& params, const nlohmann::json& config, const std::string& session_name) {
+  MapResult r;
+  MergeParams merge = params.merge;
+  merge.registration.seed = params.seed;
+  merge.registration.threads = params.threads;
+  timed(r, "registration and fusion", [&] { r.merged = mergeSession(session, merge); });
+  for (const MergedScan& s : r.merged.scans)
+    if (s.status != RegistrationStatus::Ok) r.left_out.push_back(s.entry.file + ": " + statusName(s.status));
+  if (r.merged.model.size() == 0) throw InputError(session.directory, "no scan of state closed could be registered: nothing to map");
+  levelIfNeeded(r, params);
+  EnvironmentParams environment = params.environment;
+  environment.seed = params.seed;
+  environment.threads = params.threads;
+  if (r.merged.world_frame && session.ground_plane) environment.ground = session.ground_plane;
+  const Cloud* open = r.merged.open_model ? &r.merged.open_model->cloud : nullptr;
+  timed(r, "environment modelling", [&] { r.environment = modelEnvironment(r.merged.model.cloud, environment, open); });
+  timed(r, "object classification", [&] { classifyObjects(r, params); });
+  r.map = mapDocument(r, params, config, session_name);
+  return r;
+}
+
+void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapParams& params) {
+  DirectoryReplacement out(out_dir);
+  writeFileAtomically(out.file("semantic_map.json"), [&](std::ostream& o) { o << r.map.dump(2) << '\n'; });
+  const PointLabels labels = labelPoints(r);
+  writeCloud(out.file("model.pcd"), r.merged.model, {{"label", labels.label}, {"instance", labels.instance}});
+  const nlohmann::json poses = {{"format", "kitchenmap-poses/1"}, {"frame", r.map["frame"]}, {"scans", r.map["scans"]}};
+  writeFileAtomically(out.file("poses.json"), [&](std::ostream& o) { o << poses.dump(2) << '\n'; });
+  std::vector<bool> floor(labels.label.size());
+  for (std::size_t i = 0; i < floor.size(); ++i) floor[i] = labels.label[i] == kFloor;
+  writeObstacleOctomap(out.file("obstacles.bt"), r.merged.model.cloud, floor, params.obstacle_resolution);
+  writeFileAtomically(out.file("kitchen.urdf"), [&](std::ostream& o) { o << kitchenUrdf(r.map); });
+  writeFileAtomically(out.file("plan.svg"), [&](std::ostream& o) { o << planSvg(r.map); });
+  writeFileAtomically(out.file("report.md"), [&](std::ostream& o) { o << reportOf(r); });
+  out.commit();
+}
+
+}  // namespace kitchenmap

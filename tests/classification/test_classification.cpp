@@ -1,0 +1,152 @@
+// Object classification: the pair features against PCL's, invariance of the object features,
+// mesh files of every format, the procedural meshes, and a small training run end to end.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "classification/model_file.h"
+#include "classification/pair_features.h"
+#include "classification/procedural_meshes.h"
+#include "classification/training.h"
+#include "core/atomic_file.h"
+#include "core/cloud_io.h"
+#include "core/errors.h"
+#include "tests/support/test_support.h"
+
+namespace kitchenmap {
+namespace {
+
+double meshArea(const sim::TriangleMesh& m) {
+  double area = 0;
+  for (const auto& f : m.faces) area += (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm() / 2;
+  return area;
+}
+
+TEST(PairFeatures, EqualPclsComputePairFeaturesOnTheBunny) {
+  // ../shared/data/README.md: PCL's unit test values for points 0 and 12 of bun0.pcd, in PCL's
+  // order (angle, v.n2, u.d/|d|, |d|).
+  const CloudData bunny = readCloud(test::sharedData("pcl-oracles/bun0.pcd"));
+  ASSERT_TRUE(bunny.fields.normals);
+  const auto f = pairFeatures(bunny.cloud[0].getVector3fMap().cast<double>(), bunny.cloud[0].getNormalVector3fMap().cast<double>(),
+                              bunny.cloud[12].getVector3fMap().cast<double>(), bunny.cloud[12].getNormalVector3fMap().cast<double>());
+  ASSERT_TRUE(f.has_value());
+  EXPECT_NEAR((*f)[0], 0.006130, 1e-4);   // f1 = |d|
+  EXPECT_NEAR((*f)[1], -0.040221, 1e-4);  // f2 = v . n2
+  EXPECT_NEAR((*f)[2], -0.072575, 1e-4);  // f3 = the angle
+  EXPECT_NEAR((*f)[3], 0.068133, 1e-4);   // f4 = u . d / |d|
+}
+
+TEST(PairFeatures, DoNotDependOnThePairsOrder) {
+  const Eigen::Vector3d p1(0, 0, 0), n1 = Eigen::Vector3d(0.1, 0.2, 1).normalized();
+  const Eigen::Vector3d p2(0.03, 0.01, 0.005), n2 = Eigen::Vector3d(-0.3, 0.1, 1).normalized();
+  const auto a = pairFeatures(p1, n1, p2, n2), b = pairFeatures(p2, n2, p1, n1);
+  ASSERT_TRUE(a && b);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR((*a)[k], (*b)[k], 1e-12) << k;
+}
+
+TEST(ObjectFeatures, AreTheSameForTheObjectTurnedAndMoved) {
+  Random random(5, 0);
+  const sim::TriangleMesh mug = makeKitchenware("mug", random);
+  const Cloud points = sampleSurface(mug, 0.004, 0.0, random);
+  Cloud moved = points;
+  const Eigen::Isometry3d motion = Eigen::Translation3d(1.5, -0.3, 0.9) * Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ());
+  for (Point& p : moved) p.getVector3fMap() = (motion * p.getVector3fMap().cast<double>()).cast<float>();
+  const FeatureParams params;
+  const std::vector<double> a = objectFeatures(points, params), b = objectFeatures(moved, params);
+  ASSERT_EQ(a.size(), params.size());
+  double difference = 0, total = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) difference += std::abs(a[k] - b[k]), total += std::abs(a[k]);
+  EXPECT_LT(difference / total, 0.02);
+}
+
+TEST(MeshFiles, EveryFormatGivesTheSameTriangles) {
+  test::ScratchDir dir;
+  // A unit square as one quad with v/vt/vn indices, and the same as OFF, ascii STL and PLY.
+  test::writeText(dir.file("quad.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\n");
+  test::writeText(dir.file("quad.off"), "OFF\n# a square\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  test::writeText(dir.file("quad.stl"),
+                  "solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
+                  "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid q\n");
+  test::writeText(dir.file("quad.ply"), "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  for (const char* name : {"quad.obj", "quad.off", "quad.stl", "quad.ply"}) {
+    const sim::TriangleMesh m = sim::readMesh(dir.file(name));
+    EXPECT_EQ(m.faces.size(), 2u) << name;
+    EXPECT_NEAR(meshArea(m), 1.0, 1e-9) << name;
+  }
+  // Written as binary PLY and read back.
+  Random random(1, 0);
+  const sim::TriangleMesh bowl = makeKitchenware("bowl", random);
+  sim::writePlyMesh(dir.file("bowl.ply"), bowl);
+  EXPECT_NEAR(meshArea(sim::readMesh(dir.file("bowl.ply"))), meshArea(bowl), 1e-6);
+  test::writeText(dir.file("broken.obj"), "v 0 0 0\nf 1 2 3\n");
+  EXPECT_THROW(sim::readMesh(dir.file("broken.obj")), InputError);
+}
+
+TEST(MeshFiles, TheSharedMeshesStandUprightInMetres) {
+  // The bowl has quads; the mug is in centimetres.
+  const sim::TriangleMesh bowl = sim::readMeshStanding(test::sharedData("meshes/bowl/evo_bowl.obj"));
+  const sim::TriangleMesh mug = sim::readMeshStanding(test::sharedData("meshes/mug/mujoco_mug_cm.obj"));
+  for (const auto* m : {&bowl, &mug}) {
+    const Eigen::AlignedBox3d box = sim::bounds(*m);
+    EXPECT_NEAR(box.min().z(), 0, 1e-9);
+    EXPECT_LT(box.sizes().maxCoeff(), 0.4);
+    EXPECT_GT(box.sizes().maxCoeff(), 0.05);
+  }
+}
+
+TEST(ProceduralMeshes, StandOnTheTableAtKitchenwareSizes) {
+  for (const std::string& cls : defaultClasses())
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      Random random(3, k);
+      const sim::TriangleMesh m = makeKitchenware(cls, random);
+      const Eigen::AlignedBox3d box = sim::bounds(m);
+      EXPECT_NEAR(box.min().z(), 0, 1e-9) << cls;
+      EXPECT_GT(box.sizes().maxCoeff(), 0.04) << cls;
+      EXPECT_LT(box.sizes().maxCoeff(), 0.40) << cls;
+      EXPECT_GT(meshArea(m), 0.001) << cls;
+    }
+  Random random(1, 0);
+  EXPECT_THROW(makeKitchenware("teapot", random), InputError);
+}
+
+TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
+  test::ScratchDir dir;
+  for (const char* cls : {"plate", "bottle"})
+    for (int k = 0; k < 4; ++k) {
+      Random random(9, std::uint64_t(k) + (cls[0] == 'p' ? 100 : 0));
+      ensureDirectory(dir.file(cls));
+      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), makeKitchenware(cls, random));
+    }
+  SampleParams sampling;
+  sampling.noise = {0.001};
+  sampling.views = 2;
+  FeatureParams features;
+  features.pairs = 3000;
+  const LabelledSet set = trainingSet(findTrainingMeshes({dir.path()}), sampling, features, 2);
+  ASSERT_EQ(set.features.size(), 8u * 3u);
+  SvmParams svm;
+  svm.c_grid = {16};
+  svm.gamma_grid = {0.01, 0.05};
+  ObjectModel model;
+  model.features = features;
+  model.classifier = makeSvmClassifier(svm);
+  model.classifier->train(set);
+  writeObjectModel(dir.file("model.json"), model);
+  const ObjectModel loaded = readObjectModel(dir.file("model.json"));
+  // Unseen shapes, seen from one side.
+  for (const char* cls : {"plate", "bottle"}) {
+    Random random(1234, cls[0]);
+    const Cloud view = partialView(makeKitchenware(cls, random), ViewParams{}, random);
+    const Ranking r = classifyPoints(loaded, view);
+    EXPECT_EQ(r.best(), cls);
+    EXPECT_GT(r.probability(), 0.5);
+    EXPECT_EQ(r.classes.size(), 2u);
+  }
+  test::writeText(dir.file("other.json"), "{\"format\": \"something-else\"}");
+  EXPECT_THROW(readObjectModel(dir.file("other.json")), InputError);
+}
+
+}  // namespace
+}  // namespace kitchenmap
