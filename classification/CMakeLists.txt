@@ -5,10 +5,11 @@ add_library(kitchenmap_classification
   classifiers.cpp
   mesh_sampling.cpp
   model_file.cpp
+  object_mesh.cpp
   object_features.cpp
   pair_features.cpp
   procedural_meshes.cpp
   training.cpp
 )
 target_link_libraries(kitchenmap_classification PUBLIC kitchenmap_simulation nlohmann_json::nlohmann_json
-  PRIVATE svm OpenMP::OpenMP_CXX)
+  PRIVATE svm CGAL::CGAL OpenMP::OpenMP_CXX)

@@ -35,6 +35,11 @@ Eigen::Isometry3d poseFromJson(const nlohmann::json& j, const std::string& where
   return pose;
 }
 
+Eigen::Vector3d vectorFromJson(const nlohmann::json& j, const std::string& where) {
+  const std::vector<double> v = numbers(j, 3, where);
+  return {v[0], v[1], v[2]};
+}
+
 nlohmann::json poseToJson(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.rotation());
   return {{"translation", vectorToJson(pose.translation())}, {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}}};

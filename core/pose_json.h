@@ -14,5 +14,7 @@ nlohmann::json poseToJson(const Eigen::Isometry3d& pose);
 
 // [x, y, z].
 nlohmann::json vectorToJson(const Eigen::Vector3d& v);
+// [x, y, z] -> vector; InputError (naming `where`) unless three finite numbers.
+Eigen::Vector3d vectorFromJson(const nlohmann::json& j, const std::string& where = "vector");
 
 }  // namespace kitchenmap

@@ -10,11 +10,10 @@
 #include <unistd.h>
 
 #include "core/atomic_file.h"
+#include "core/pose_json.h"
 
 namespace kitchenmap {
 namespace {
-
-Eigen::Vector3d vec(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 std::string xyz(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -29,10 +28,10 @@ struct FrontGeometry {
   Eigen::Vector3d corners[4], centre, x, z, n;
   double width = 0, height = 0;
   explicit FrontGeometry(const nlohmann::json& f) {
-    for (int k = 0; k < 4; ++k) corners[k] = vec(f["front"]["corners"][k]);
+    for (int k = 0; k < 4; ++k) corners[k] = vectorFromJson(f["front"]["corners"][k]);
     centre = (corners[0] + corners[2]) / 2;
     width = (corners[1] - corners[0]).norm(), height = (corners[3] - corners[0]).norm();
-    x = (corners[1] - corners[0]).normalized(), z = (corners[3] - corners[0]).normalized(), n = vec(f["front"]["normal"]);
+    x = (corners[1] - corners[0]).normalized(), z = (corners[3] - corners[0]).normalized(), n = vectorFromJson(f["front"]["normal"]);
   }
   // Roll-pitch-yaw of the frame whose axes are x, -n, z (URDF's fixed-axis rpy).
   Eigen::Vector3d rpy() const {
@@ -91,7 +90,7 @@ std::string kitchenUrdf(const nlohmann::json& map) {
     const std::string id = f.at("id").get<std::string>(), cls = f.value("class", "");
     if (cls == "table" && f.contains("polygon")) {
       Eigen::AlignedBox3d box;
-      for (const auto& p : f["polygon"]) box.extend(vec(p));
+      for (const auto& p : f["polygon"]) box.extend(vectorFromJson(p));
       const double thickness = 0.03;
       linkWithBox(u, id, {std::max(box.sizes().x(), 0.01), std::max(box.sizes().y(), 0.01), thickness});
       Eigen::Vector3d at = box.center();
@@ -105,8 +104,8 @@ std::string kitchenUrdf(const nlohmann::json& map) {
     const bool revolute = a.value("type", "") == "revolute";
     // The joint sits on the hinge (doors) or at the front's centre (drawers), axes as the world's;
     // the link's box is the front panel, placed relative to the joint.
-    const Eigen::Vector3d joint_at = revolute ? vec(a.at("origin")) : g.centre;
-    const Eigen::Vector3d axis = vec(a.at("axis"));
+    const Eigen::Vector3d joint_at = revolute ? vectorFromJson(a.at("origin")) : g.centre;
+    const Eigen::Vector3d axis = vectorFromJson(a.at("axis"));
     linkWithBox(u, id, {g.width, 0.02, g.height}, g.centre - joint_at, g.rpy());
     u << "  <joint name=\"" << id << "_" << (revolute ? "hinge" : "slide") << "\" type=\"" << (revolute ? "revolute" : "prismatic")
       << "\">\n    <parent link=\"world\"/><child link=\"" << id << "\"/>\n    <origin xyz=\"" << xyz(joint_at) << "\"/>\n"
@@ -130,7 +129,7 @@ class PlanCanvas {
   }
   void polygon(const nlohmann::json& points, const std::string& style, const char* tag = "polygon") {
     out_ << "<" << tag << " points=\"";
-    for (const auto& p : points) out_ << x(vec(p)) << ',' << y(vec(p)) << ' ';
+    for (const auto& p : points) out_ << x(vectorFromJson(p)) << ',' << y(vectorFromJson(p)) << ' ';
     out_ << "\" " << style << "/>\n";
   }
   void text(const Eigen::Vector3d& at, const std::string& words) {
@@ -151,7 +150,7 @@ class PlanCanvas {
 std::pair<Eigen::Vector3d, Eigen::Vector3d> openingOf(const nlohmann::json& f, const FrontGeometry& g) {
   const auto a = f.value("articulation", nlohmann::json::object());
   if (a.value("type", "") != "revolute") return {g.centre, g.centre + 0.25 * g.n};
-  const Eigen::Vector3d hinge = vec(a.at("origin"));
+  const Eigen::Vector3d hinge = vectorFromJson(a.at("origin"));
   const Eigen::Vector3d free_edge = (hinge - g.corners[0]).norm() < (hinge - g.corners[1]).norm() ? g.corners[1] : g.corners[0];
   return {hinge, hinge + (free_edge - hinge).norm() * g.n};
 }
@@ -162,12 +161,12 @@ std::string planSvg(const nlohmann::json& map) {
   Eigen::AlignedBox2d box;
   const auto add = [&](const Eigen::Vector3d& p) { box.extend(p.head<2>()); };
   for (const auto& f : map.at("furniture")) {
-    for (const auto& p : f.value("polygon", nlohmann::json::array())) add(vec(p));
+    for (const auto& p : f.value("polygon", nlohmann::json::array())) add(vectorFromJson(p));
     if (isFront(f))
-      for (const auto& c : f["front"]["corners"]) add(vec(c));
+      for (const auto& c : f["front"]["corners"]) add(vectorFromJson(c));
   }
-  for (const auto& o : map.value("objects", nlohmann::json::array())) add(vec(o.at("centroid")));
-  for (const auto& s : map.value("scans", nlohmann::json::array())) add(vec(s.at("pose").at("translation")));
+  for (const auto& o : map.value("objects", nlohmann::json::array())) add(vectorFromJson(o.at("centroid")));
+  for (const auto& s : map.value("scans", nlohmann::json::array())) add(vectorFromJson(s.at("pose").at("translation")));
   if (box.isEmpty()) box.extend(Eigen::Vector2d(0, 0));
   box.extend(box.min() - Eigen::Vector2d::Constant(0.5)), box.extend(box.max() + Eigen::Vector2d::Constant(0.5));
   const double scale = 150;  // pixels per metre
@@ -176,7 +175,7 @@ std::string planSvg(const nlohmann::json& map) {
     const std::string cls = f.value("class", ""), id = f.at("id").get<std::string>();
     if (f.contains("polygon")) {
       c.polygon(f["polygon"], cls == "shelf" ? "fill=\"#e8e0f0\" stroke=\"#6b5b95\"" : "fill=\"#f3e3c3\" stroke=\"#8a6d3b\"");
-      c.text(vec(f["polygon"][0]), f.value("kind", cls) + " " + id);
+      c.text(vectorFromJson(f["polygon"][0]), f.value("kind", cls) + " " + id);
     }
     if (!isFront(f)) continue;
     const FrontGeometry g(f);
@@ -187,8 +186,8 @@ std::string planSvg(const nlohmann::json& map) {
     c.text(to, (drawer ? "drawer " : "door ") + id);
   }
   for (const auto& o : map.value("objects", nlohmann::json::array())) {
-    c.dot(vec(o.at("centroid")), "#2ca02c");
-    c.text(vec(o.at("centroid")), o.value("class", "unknown"));
+    c.dot(vectorFromJson(o.at("centroid")), "#2ca02c");
+    c.text(vectorFromJson(o.at("centroid")), o.value("class", "unknown"));
   }
   nlohmann::json path = nlohmann::json::array();
   for (const auto& s : map.value("scans", nlohmann::json::array())) path.push_back(s.at("pose").at("translation"));

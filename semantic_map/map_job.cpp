@@ -10,9 +10,11 @@
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/errors.h"
+#include "classification/object_mesh.h"
 #include "core/pose_json.h"
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
+#include "simulation/mesh_io.h"
 
 namespace kitchenmap {
 namespace fs = std::filesystem;
@@ -92,6 +94,9 @@ nlohmann::json mapDocument(const MapResult& r, const MapParams& params, const nl
     map["objects"][k]["ranking"] = ranking;
   }
   map["obstacles"] = {{"octomap", "obstacles.bt"}, {"resolution", params.obstacle_resolution}};
+  for (auto& f : map["furniture"])
+    if (f.contains("front") || f.contains("polygon")) f["mesh"] = "meshes/" + f["id"].get<std::string>() + ".ply";
+  for (auto& o : map["objects"]) o["mesh"] = "meshes/" + o["id"].get<std::string>() + ".ply";
   return map;
 }
 
@@ -118,6 +123,27 @@ PointLabels labelPoints(const MapResult& r) {
   for (const DetectedFront& f : e.fronts) mark(f.points, f.cls == "drawer" ? kDrawer : kCabinet, furniture++);
   for (std::size_t k = 0; k < e.objects.size(); ++k) mark(e.objects[k].points, kObject, std::int32_t(k));
   return l;
+}
+
+// A planar part's mesh: a front's rectangle, or a table's or shelf's convex outline as a fan.
+sim::TriangleMesh planarMesh(const nlohmann::json& f) {
+  sim::TriangleMesh m;
+  const nlohmann::json& outline = f.contains("front") ? f["front"]["corners"] : f["polygon"];
+  for (const auto& p : outline) m.vertices.push_back(vectorFromJson(p));
+  for (int k = 2; k < int(m.vertices.size()); ++k) m.faces.push_back({0, k - 1, k});
+  m.face_part.assign(m.faces.size(), 0);
+  return m;
+}
+
+void writeMeshes(const std::string& dir, const MapResult& r) {
+  ensureDirectory(dir);
+  for (const auto& f : r.map["furniture"])
+    if (f.contains("mesh")) sim::writePlyMesh(dir + "/" + f["id"].get<std::string>() + ".ply", planarMesh(f));
+  for (std::size_t k = 0; k < r.environment.objects.size(); ++k) {
+    Cloud points;
+    for (std::uint32_t i : r.environment.objects[k].points) points.push_back(r.merged.model.cloud[i]);
+    sim::writePlyMesh(dir + "/o" + std::to_string(k) + ".ply", reconstructSurface(points));
+  }
 }
 
 std::string reportOf(const MapResult& r) {
@@ -217,6 +243,7 @@ void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapPa
   writeFileAtomically(out.file("kitchen.urdf"), [&](std::ostream& o) { o << kitchenUrdf(r.map); });
   writeFileAtomically(out.file("plan.svg"), [&](std::ostream& o) { o << planSvg(r.map); });
   writeFileAtomically(out.file("report.md"), [&](std::ostream& o) { o << reportOf(r); });
+  writeMeshes(out.file("meshes"), r);
   out.commit();
 }
 

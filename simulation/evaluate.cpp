@@ -25,7 +25,6 @@ struct FrontRecord {
   bool opened = false;       // truth: open in the session's open-state scans
 };
 
-Eigen::Vector3d vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side, double min_visible_share = 0) {
   std::vector<FrontRecord> out;
@@ -34,8 +33,8 @@ std::vector<FrontRecord> readFronts(const nlohmann::json& list, bool map_side, d
     if (cls != "cabinet" && cls != "drawer") continue;
     const nlohmann::json& front = map_side ? f.at("front") : f;
     FrontRecord r;
-    for (int k = 0; k < 4; ++k) r.corners[k] = vec3(front.at("corners").at(k));
-    r.normal = vec3(front.at("normal")).normalized();
+    for (int k = 0; k < 4; ++k) r.corners[k] = vectorFromJson(front.at("corners").at(k));
+    r.normal = vectorFromJson(front.at("normal")).normalized();
     r.cls = cls;
     if (f.contains("articulation") && f["articulation"].is_object()) r.articulation = f["articulation"].value("type", "");
     r.seen = f.value("visible_share", 1.0) >= min_visible_share;
@@ -123,7 +122,7 @@ double share(std::size_t part, std::size_t whole) { return whole ? double(part) 
 
 Eigen::Vector3d polygonCentroid(const nlohmann::json& polygon) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : polygon) c += vec3(p);
+  for (const auto& p : polygon) c += vectorFromJson(p);
   return polygon.empty() ? c : c / double(polygon.size());
 }
 
@@ -176,12 +175,12 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
   std::size_t matched = 0, correct = 0;
   std::vector<char> used(objects.size(), 0);
   for (const auto& g : truth.at("objects")) {
-    const Eigen::Vector3d gc = vec3(g.at("centroid"));
+    const Eigen::Vector3d gc = vectorFromJson(g.at("centroid"));
     std::optional<std::size_t> best;
     double best_distance = p.max_object_distance;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       if (used[i] || !objects[i].contains("centroid")) continue;
-      const double d = (t * vec3(objects[i]["centroid"]) - gc).norm();
+      const double d = (t * vectorFromJson(objects[i]["centroid"]) - gc).norm();
       if (d <= best_distance) best_distance = d, best = i;
     }
     if (!best) continue;

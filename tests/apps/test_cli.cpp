@@ -249,6 +249,9 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   ASSERT_TRUE(model.fields.label);
   for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "report.md"})
     EXPECT_TRUE(std::filesystem::exists(d.file(std::string("out/") + file))) << file;
+  for (const auto& part : map["furniture"])
+    if (part.contains("mesh")) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + part["mesh"].get<std::string>())));
+  for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + object["mesh"].get<std::string>())));
   // The planners' own tools read the exports (Debian's liburdfdom-tools and octomap-tools).
   EXPECT_TRUE(toolAccepts("check_urdf " + d.file("out/kitchen.urdf")));
   EXPECT_TRUE(toolAccepts("convert_octree " + d.file("out/obstacles.bt") + " " + d.file("obstacles.ot")));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "classification/model_file.h"
+#include "classification/object_mesh.h"
 #include "classification/pair_features.h"
 #include "classification/procedural_meshes.h"
 #include "classification/training.h"
@@ -109,6 +110,22 @@ TEST(ProceduralMeshes, StandOnTheTableAtKitchenwareSizes) {
     }
   Random random(1, 0);
   EXPECT_THROW(makeKitchenware("teapot", random), InputError);
+}
+
+TEST(ObjectMesh, AdvancingFrontRebuildsASampledSphere) {
+  Cloud points;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {  // a Fibonacci sphere of radius 5 cm
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), a = i * M_PI * (3 - std::sqrt(5.0));
+    Point p;
+    p.getVector3fMap() = 0.05f * Eigen::Vector3f(float(r * std::cos(a)), float(r * std::sin(a)), float(z));
+    points.push_back(p);
+  }
+  const sim::TriangleMesh mesh = reconstructSurface(points);
+  EXPECT_EQ(mesh.vertices.size(), points.size());
+  EXPECT_GT(mesh.faces.size(), std::size_t(1.9 * n));
+  EXPECT_NEAR(meshArea(mesh), 4 * M_PI * 0.05 * 0.05, 0.05 * 4 * M_PI * 0.05 * 0.05);
+  EXPECT_TRUE(reconstructSurface(Cloud()).faces.empty());
 }
 
 TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {

@@ -1,0 +1,87 @@
+// The end-to-end job (`kitchenmap map`) on simulated sessions of growing size: time, peak memory
+// and the scores of `kitchenmap evaluate`.
+//
+//   build/bench/bench_map [--scans 4,8,16,32] [--columns 448] [--rows 336] [--hide-poses 0|1] [--threads 2]
+//
+// Each session: the procedural kitchen of seed 1 seen by the RGB-D camera (448 x 336, about 150k
+// points a scan) from N poses along the row. Each size runs in a child process so that its peak
+// memory (maximum resident set) is its own; the default classifier of data/ labels the objects.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "bench/timing.h"
+#include "semantic_map/map_job.h"
+#include "simulation/evaluate.h"
+#include "simulation/simulated_session.h"
+
+namespace {
+using namespace kitchenmap;
+namespace fs = std::filesystem;
+
+void runOne(int views, int columns, int rows, bool hide_poses, int threads, const std::string& dir) {
+  sim::SimulationParams sim;
+  sim.sensor.columns = columns;
+  sim.sensor.rows = rows;
+  sim.views = views;
+  sim.hide_poses = hide_poses;
+  const sim::SimulationSummary simulated = sim::simulateSession(sim, dir);
+  MapParams params;
+  params.threads = threads;
+  params.object_model = KITCHENMAP_DATA_DIR "/object_model.json";
+  MapResult r;
+  const double seconds = bench::secondsOf([&] { r = buildMap(readSession(dir), params, nlohmann::json::object(), dir); });
+  const nlohmann::json truth = nlohmann::json::parse(std::ifstream(dir + "/ground_truth.json"));
+  const nlohmann::json s = sim::evaluateMap(truth, r.map, "map");
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  double worst_translation = 0;
+  for (const auto& scan : s["scans"]) worst_translation = std::max(worst_translation, scan.value("translation_mm", 0.0));
+  std::printf("  %2d scans %7.0fk points/scan  %6.1f s (%.2f s/scan)  peak %5.0f MB  left out %zu  worst scan %.0f mm  "
+              "fronts recall %.2f precision %.2f  tables %.2f (height error %.1f mm)  objects recall %.2f class %.2f\n",
+              views, double(simulated.points) / views / 1000, seconds, seconds / views, usage.ru_maxrss / 1024.0, r.left_out.size(),
+              worst_translation, s["front_recall"].get<double>(), s["front_precision"].get<double>(), s["table_recall"].get<double>(),
+              1000 * s.value("table_height_error", 0.0), s["object_recall"].get<double>(), s["object_class_accuracy"].get<double>());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes = {4, 8, 16, 32};
+  int columns = 448, rows = 336, threads = 2;
+  bool hide_poses = false;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--columns")) columns = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--rows")) rows = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--hide-poses")) hide_poses = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--scans")) {
+      sizes.clear();
+      std::istringstream list(argv[i + 1]);
+      for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+    }
+  }
+  std::printf("kitchenmap map on simulated sessions (%dx%d camera, poses %s), %d threads\n", columns, rows,
+              hide_poses ? "hidden" : "known", threads);
+  std::fflush(stdout);
+  for (int views : sizes) {
+    const std::string dir = (fs::temp_directory_path() / ("kitchenmap_bench_map_" + std::to_string(views))).string();
+    const pid_t child = fork();
+    if (child == 0) {
+      runOne(views, columns, rows, hide_poses, threads, dir);
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) std::printf("  %2d scans: the run failed\n", views);
+    fs::remove_all(dir);
+  }
+  return 0;
+}
