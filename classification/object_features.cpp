@@ -79,6 +79,17 @@ Eigen::Vector2d footprintExtents(const Cloud& cloud) {
   return {std::max(e.x(), e.y()), std::min(e.x(), e.y())};
 }
 
+// The object's width in `slices` equal height bands, each relative to the widest band: a
+// bottle's neck, a bowl's flare and a can's straight side tell apart shapes of one size.
+void widthProfile(const Cloud& cloud, const Eigen::AlignedBox3d& box, int slices, double* out) {
+  if (slices <= 0) return;
+  std::vector<Eigen::AlignedBox2d> bands(static_cast<std::size_t>(slices));
+  for (const Point& q : cloud) bands[std::size_t(binOf(q.z, box.min().z(), box.max().z() + 1e-9, slices))].extend(Eigen::Vector2d(q.x, q.y));
+  double widest = 0;
+  for (const auto& b : bands) widest = std::max(widest, b.isEmpty() ? 0.0 : b.sizes().norm());
+  for (int k = 0; k < slices; ++k) out[k] = widest > 0 && !bands[k].isEmpty() ? bands[k].sizes().norm() / widest : 0.0;
+}
+
 // Hue in [0, 1) of an sRGB colour (0 for greys).
 double hueOf(const Point& q) {
   const double r = q.r / 255.0, g = q.g / 255.0, b = q.b / 255.0;
@@ -92,13 +103,15 @@ double hueOf(const Point& q) {
 }  // namespace
 
 std::size_t FeatureParams::size() const {
-  return std::size_t(distance_bins) * angle_bins * angle_bins * angle_bins + curvature_bins + (color ? hue_bins : 0) + 3;
+  return std::size_t(distance_bins) * angle_bins * angle_bins * angle_bins + curvature_bins + (color ? hue_bins : 0) + 3 +
+         std::size_t(profile_slices);
 }
 
 nlohmann::json toJson(const FeatureParams& p) {
   return {{"pairs", p.pairs}, {"distance_bins", p.distance_bins}, {"angle_bins", p.angle_bins},
           {"curvature_bins", p.curvature_bins}, {"max_curvature", p.max_curvature}, {"hue_bins", p.hue_bins},
-          {"color", p.color}, {"normal_radius", p.normal_radius}, {"max_points", p.max_points}, {"seed", p.seed}};
+          {"color", p.color}, {"normal_radius", p.normal_radius}, {"max_points", p.max_points}, {"profile_slices", p.profile_slices},
+          {"seed", p.seed}};
 }
 
 FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& source) {
@@ -113,11 +126,12 @@ FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& 
     p.color = j.at("color").get<bool>();
     p.normal_radius = j.at("normal_radius").get<double>();
     p.max_points = j.at("max_points").get<int>();
+    p.profile_slices = j.at("profile_slices").get<int>();
     p.seed = j.at("seed").get<std::uint64_t>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, std::string("feature parameters: ") + e.what());
   }
-  if (p.pairs < 1 || p.distance_bins < 1 || p.angle_bins < 1 || p.curvature_bins < 1 || p.hue_bins < 1 || p.max_points < 10 ||
+  if (p.pairs < 1 || p.distance_bins < 1 || p.angle_bins < 1 || p.curvature_bins < 1 || p.hue_bins < 1 || p.max_points < 10 || p.profile_slices < 0 ||
       !(p.normal_radius > 0) || !(p.max_curvature > 0))
     throw InputError(source, "feature parameters out of range");
   return p;
@@ -150,6 +164,7 @@ std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) 
   size[0] = 10 * box.sizes().z();
   size[1] = 10 * footprint.x();
   size[2] = 10 * footprint.y();
+  widthProfile(cloud, box, p.profile_slices, size + 3);
   return out;
 }
 

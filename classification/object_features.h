@@ -24,6 +24,7 @@ struct FeatureParams {
   bool color = false;           // use the hue histogram (the points must have colour)
   double normal_radius = 0.01;  // metres: neighbourhood of the normals and curvature
   int max_points = 4000;        // larger objects are thinned evenly first
+  int profile_slices = 6;       // height bands of the width profile
   std::uint64_t seed = 1;
 
   std::size_t size() const;     // length of the feature vector

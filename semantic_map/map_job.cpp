@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include "core/pose_json.h"
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
+#include "semantic_map/map_reader.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap {
@@ -231,6 +233,11 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
 }
 
 void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapParams& params) {
+  try {
+    checkSemanticMap(r.map, "semantic_map.json");
+  } catch (const InputError& e) {
+    throw std::logic_error(std::string("the map breaks its own contract: ") + e.what());  // a bug, not bad input
+  }
   DirectoryReplacement out(out_dir);
   writeFileAtomically(out.file("semantic_map.json"), [&](std::ostream& o) { o << r.map.dump(2) << '\n'; });
   const PointLabels labels = labelPoints(r);
