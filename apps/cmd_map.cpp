@@ -26,7 +26,7 @@ nlohmann::json effectiveConfig(const MapOptions& o) {
   const EnvironmentParams& e = m.environment;
   return {{"trust_poses", m.merge.trust_poses}, {"model_voxel", m.merge.model_voxel},
           {"model_normal_radius", m.merge.model_normal_radius}, {"neighbours", m.merge.neighbours},
-          {"loop_closures", m.merge.loop_closures}, {"prior_weight", m.merge.prior_weight},
+          {"loop_closures", m.merge.loop_closures}, {"prior_sigma", m.merge.prior_sigma},
           {"registration_voxel", m.merge.registration.voxel}, {"up", vectorToJson(e.support.up)},
           {"min_table_height", e.support.min_table_height}, {"max_table_height", e.support.max_table_height},
           {"min_front_width", e.fronts.min_width}, {"max_front_width", e.fronts.max_width},
@@ -49,6 +49,7 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_option("-o,--out", o->out, "Output directory (replaced as a whole when the run succeeds)")->required();
   sub->add_option("--model", o->map.object_model, "Object classifier model file (from train)")->capture_default_str();
   sub->add_flag("--no-classify", o->no_classify, "Leave the objects' class unknown");
+  sub->add_option("--prior-sigma", o->map.merge.prior_sigma, "How far a known sensor pose may be off, in metres")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--trust-poses", o->map.merge.trust_poses, "When every scan has a sensor pose, use those poses without registering");
   sub->add_option("--model-voxel", o->map.merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--obstacle-resolution", o->map.obstacle_resolution, "OctoMap leaf size in metres")->capture_default_str();

@@ -11,6 +11,7 @@
 #include "core/normals.h"
 #include "core/pose_json.h"
 #include "semantic_map/map_document.h"
+#include "semantic_map/map_reader.h"
 
 namespace kitchenmap::app {
 namespace {
@@ -85,6 +86,7 @@ void addSegmentCommand(CLI::App& app, Run& run) {
     if (!o->open_cloud.empty()) open = readCloud(o->open_cloud);
     const EnvironmentModel m = modelEnvironment(data.cloud, e, open ? &open->cloud : nullptr);
     const nlohmann::json doc = environmentDocument(m, {o->cloud, o->common.seed, configJson(*o)});
+    requireValidMap(doc, "segments.json");
     ensureDirectory(o->out);
     writeCloud(o->out + "/labels.pcd", inFileLayout(data), {{"label", inFileLayout(data, pointLabels(data, m), 0)}});
     writeFileAtomically(o->out + "/segments.json", [&](std::ostream& out) { out << doc.dump(2) << '\n'; });

@@ -189,7 +189,7 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
     const Scan scan = loadScan(session.scans[i]);
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
     prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
-    if (const auto& sensor_pose = session.scans[i].sensor_pose) priors.push_back({i, *sensor_pose, params.prior_weight});
+    if (const auto& sensor_pose = session.scans[i].sensor_pose) priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
                                   : placeScan(session, i, prepared, result.scans, params, poses, edges));
     progress.advance();

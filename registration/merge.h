@@ -23,7 +23,9 @@ struct MergeParams {
   double min_start_overlap = 0.1;  // once a scan is placed, skip scans it overlaps less
   double model_voxel = 0.005;   // metres: the fused model's voxel (environment modelling works on it)
   double model_normal_radius = 0.03;  // metres: neighbourhood of the model's normals and curvature
-  double prior_weight = 0.01;   // weight of a known sensor pose against a registration edge (1)
+  // Metres: how far a known sensor pose may be off. Its prior in the pose graph weighs 1 / sigma^2,
+  // in the units of a registration's information (points over squared noise).
+  double prior_sigma = 0.05;
   PoseGraphParams pose_graph;
   bool trust_poses = false;     // when every scan has a sensor pose: use them as they are, no registration
 };

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <filesystem>
 #include <sstream>
-#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <unistd.h>
@@ -233,11 +232,7 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
 }
 
 void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapParams& params) {
-  try {
-    checkSemanticMap(r.map, "semantic_map.json");
-  } catch (const InputError& e) {
-    throw std::logic_error(std::string("the map breaks its own contract: ") + e.what());  // a bug, not bad input
-  }
+  requireValidMap(r.map, "semantic_map.json");
   DirectoryReplacement out(out_dir);
   writeFileAtomically(out.file("semantic_map.json"), [&](std::ostream& o) { o << r.map.dump(2) << '\n'; });
   const PointLabels labels = labelPoints(r);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "core/errors.h"
 #include "core/json_file.h"
@@ -151,6 +152,14 @@ class MapChecker {
 }  // namespace
 
 void checkSemanticMap(const nlohmann::json& map, const std::string& source) { MapChecker(source).document(map); }
+
+void requireValidMap(const nlohmann::json& map, const std::string& name) {
+  try {
+    checkSemanticMap(map, name);
+  } catch (const InputError& e) {
+    throw std::logic_error(std::string("the map breaks its own contract: ") + e.what());
+  }
+}
 
 nlohmann::json readSemanticMap(const std::string& path) {
   nlohmann::json map = readJsonObject(path);

@@ -11,6 +11,9 @@ namespace kitchenmap {
 // InputError naming `source` and where in the document the first violation is.
 void checkSemanticMap(const nlohmann::json& map, const std::string& source);
 
+// For writers: the same check, a violation being a bug of the writer (std::logic_error).
+void requireValidMap(const nlohmann::json& map, const std::string& name);
+
 // Reads and checks a semantic_map.json (or segments.json).
 nlohmann::json readSemanticMap(const std::string& path);
 
