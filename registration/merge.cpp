@@ -120,7 +120,8 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
 
 // A scan as the model sees it: outliers removed, moved into the model frame and reduced to the
 // model's voxels, each point's normal field holding the unit direction to its sensor (for
-// orienting the model's normals once the scans are fused).
+// orienting the model's normals once the scans are fused). The scan is read from its file again:
+// holding every full-resolution scan through registration would cost far more memory.
 CloudData scanInModel(const MergedScan& scan, const MergeParams& params) {
   CloudData data = removeOutliers(loadScan(scan.entry).data, params.registration);
   const Eigen::Matrix3f r = scan.pose.linear().cast<float>();
