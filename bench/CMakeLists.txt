@@ -23,8 +23,8 @@ target_link_libraries(bench_segmentation PRIVATE kitchenmap_semantic_map kitchen
   pcl_segmentation pcl_sample_consensus)
 
 add_executable(bench_classification bench_classification.cpp)
-target_compile_definitions(bench_classification PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
-target_link_libraries(bench_classification PRIVATE kitchenmap_classification pcl_features pcl_search pcl_kdtree)
+target_compile_definitions(bench_classification PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}" KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")
+target_link_libraries(bench_classification PRIVATE kitchenmap_classification kitchenmap_segmentation pcl_features pcl_search pcl_kdtree)
 
 add_executable(bench_map bench_map.cpp)
 target_compile_definitions(bench_map PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")

@@ -2,15 +2,17 @@
 // meshes in ../shared/data/meshes/; SVM beside k-NN and naive Bayes on the same split; feature
 // timing beside PCL's PFH and FPFH on the same points.
 //
-//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2]
+//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2] [--osd-only]
 //
 // Training: `make-meshes` shapes (per-class meshes per class), sampled as `train` samples them.
 // Test: for each real mesh, `views` partial views from random viewpoints above the horizon with
 // 1 mm range noise. Also: cross-validated accuracy (folds over meshes) when the real meshes are
-// added to training.
+// added to training; and the OSD scenes' objects classified by the shipped model (--osd-only: that
+// part alone).
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/pfh.h>
@@ -21,7 +23,9 @@
 #include "classification/procedural_meshes.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
+#include "core/cloud_io.h"
 #include "core/normals.h"
+#include "segmentation/support_surfaces.h"
 
 namespace {
 using namespace kitchenmap;
@@ -91,10 +95,47 @@ void compareFeatureTimes(const std::vector<Cloud>& clouds, const FeatureParams& 
               double(points) / n, 1000 * ours / n, 1000 * pfh / n, 1000 * fpfh / n, ours / pfh, ours / fpfh);
 }
 
+// OSD scenes 0-24 hold only boxes and 33-44 only cylindrical objects: each ground-truth segment
+// (label >= 10) of those scenes, turned upright (the table's normal as z), classified by the
+// default model as box vs can/bottle.
+void classifyOsdSegments(const std::string& model_path) {
+  const ObjectModel model = readObjectModel(model_path);
+  int right = 0, total = 0;
+  std::printf("OSD ground-truth segments classified by %s (box vs can/bottle):\n", model_path.c_str());
+  for (const int scene : {0, 5, 17, 20, 33, 40}) {
+    const std::string file = KITCHENMAP_SHARED_DATA "/real/osd/learn" + std::to_string(scene) + ".pcd";
+    const CloudData data = readCloud(file);
+    const Eigen::Vector3d up = dominantPlaneNormal(data.cloud, 1);
+    const Eigen::Matrix3f to_upright = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix().cast<float>();
+    std::map<std::uint32_t, Cloud> segments;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (data.label[i] >= 10) {
+        Point p = data.cloud[i];
+        p.getVector3fMap() = to_upright * p.getVector3fMap();
+        segments[data.label[i]].push_back(p);
+      }
+    const bool boxes = scene <= 24;
+    std::printf("  learn%d (%s):", scene, boxes ? "boxes" : "cylinders");
+    for (const auto& [label, points] : segments) {
+      const std::string cls = classifyPoints(model, points).best();
+      const bool ok = boxes ? cls == "box" : (cls == "can" || cls == "bottle");
+      right += ok, ++total;
+      std::printf(" %s%s", cls.c_str(), ok ? "" : "(x)");
+    }
+    std::printf("\n");
+  }
+  std::printf("  accuracy %.3f (%d of %d segments)\n", total ? double(right) / total : 0.0, right, total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int per_class = 20, views = 10, threads = 2;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--osd-only")) {
+      classifyOsdSegments(KITCHENMAP_DATA_DIR "/object_model.json");
+      return 0;
+    }
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--per-class")) per_class = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
@@ -132,6 +173,7 @@ int main(int argc, char** argv) {
   printConfusion("svm, procedural + real meshes, 5-fold cross-validation over meshes",
                  crossValidate(both, 5, [&] { return makeSvmClassifier(chosen); }));
   compareFeatureTimes(clouds, features, *svm, threads);
+  classifyOsdSegments(KITCHENMAP_DATA_DIR "/object_model.json");
   fs::remove_all(root);
   return 0;
 }
