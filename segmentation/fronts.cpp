@@ -525,6 +525,22 @@ std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& p
   return fronts;
 }
 
+// How deep the furniture behind a front is: the distance to the nearest parallel plane behind it
+// (the wall its carcass stands against) whose outline lies behind the front's centre.
+std::optional<double> depthBehind(const DetectedFront& f, const std::vector<PlanePiece>& pieces, double max_depth) {
+  const Eigen::Vector3d centre = (f.corners[0] + f.corners[2]) / 2;
+  std::optional<double> depth;
+  for (const PlanePiece& piece : pieces) {
+    const Eigen::Vector3d n = piece.plane.head<3>();
+    if (std::abs(n.dot(f.normal)) < std::cos(10 * M_PI / 180)) continue;
+    const double behind = std::abs(n.dot(centre) + piece.plane[3]);
+    const bool farther = n.dot(f.normal) * (n.dot(centre) + piece.plane[3]) > 0;  // the front is on the plane's outer side
+    if (!farther || behind < 0.1 || behind > max_depth || !insideOutline(piece.outline, n, centre)) continue;
+    if (!depth || behind < *depth) depth = behind;
+  }
+  return depth;
+}
+
 }  // namespace
 
 std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& params) {
@@ -535,8 +551,10 @@ std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& par
   pieces.seed = params.seed;
   for (const Eigen::Vector3d& direction : wallDirections(cloud, params.up.normalized(), 4)) {
     pieces.direction = direction;
-    for (const PlanePiece& piece : findPlanePieces(cloud, pieces)) {
+    const std::vector<PlanePiece> found_pieces = findPlanePieces(cloud, pieces);
+    for (const PlanePiece& piece : found_pieces) {
       std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
+      for (DetectedFront& f : found) f.depth = depthBehind(f, found_pieces, params.max_depth);
       fronts.insert(fronts.end(), found.begin(), found.end());
     }
   }

@@ -42,6 +42,7 @@ struct FrontParams {
   double handle_height = 0.015;   // metres: a handle's cells stand this far out on average
   double min_side_support = 0.5;  // share of a cut (or a side) that edge points must cover
   double min_fill = 0.6;          // share of a front's cells that lie on the plane (or a handle)
+  double max_depth = 1.2;         // metres: the farthest a wall behind a front may be to give its depth
   LineParams lines;               // through the border of the plane's points
   LineParams gap_lines = sparseLines();  // through the gap cells, which a scan hits only here and there
   std::uint64_t seed = 1;
@@ -59,6 +60,7 @@ struct DetectedFront {
   std::optional<FrontHandle> handle;
   std::string cls;                          // "cabinet" (a door) or "drawer"
   double support = 0;                       // mean share of the four sides on detected edges
+  std::optional<double> depth;              // metres to the wall behind, when one was seen
   std::vector<std::uint32_t> points;        // model points on the front and its handle, ascending
   double width() const { return (corners[1] - corners[0]).norm(); }
   double height() const { return (corners[3] - corners[0]).norm(); }

@@ -41,6 +41,19 @@ nlohmann::json frontJson(const DetectedFront& f, const Articulation& articulatio
   nlohmann::json j = {{"id", id}, {"class", f.cls}, {"front", {{"corners", corners}, {"normal", vectorToJson(f.normal)}}},
                       {"state", "closed"}, {"articulation", articulationJson(articulation)}, {"support", f.support}};
   if (f.handle) j["handle"] = {{"position", vectorToJson(f.handle->position)}, {"kind", f.handle->kind}};
+  if (f.depth) {
+    // The body frame of formats.md: x along the width, z up, y into the furniture, origin at the
+    // box's centre; dimensions [width, height, depth].
+    Eigen::Matrix3d axes;
+    axes.col(0) = (f.corners[1] - f.corners[0]).normalized();
+    axes.col(2) = (f.corners[3] - f.corners[0]).normalized();
+    axes.col(1) = axes.col(2).cross(axes.col(0));
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = axes;
+    pose.translation() = (f.corners[0] + f.corners[2]) / 2 - f.normal * (*f.depth / 2);
+    j["dimensions"] = {f.width(), f.height(), *f.depth};
+    j["pose"] = poseToJson(pose);
+  }
   return j;
 }
 
