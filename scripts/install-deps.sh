@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ccache pkg-config
-  libpcl-dev libeigen3-dev libflann-dev liblz4-dev
+  libpcl-dev libeigen3-dev libflann-dev liblz4-dev zlib1g-dev
   libcgal-dev libsvm-dev liboctomap-dev libceres-dev
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev

@@ -1,6 +1,6 @@
 #pragma once
-// The exports planners read beside semantic_map.json: the obstacle OctoMap, the URDF of the
-// furniture that moves, a top-down plan of the map, and a report for people.
+// The exports planners read beside semantic_map.json: the obstacle OctoMap and the URDF of the
+// furniture that moves (the plan for people is in plan.h).
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -16,8 +16,5 @@ void writeObstacleOctomap(const std::string& path, const Cloud& points, const st
 // revolute joint about its hinge and each drawer one on a prismatic joint, with their limits.
 std::string kitchenUrdf(const nlohmann::json& map);
 
-// The map seen from above: tables and shelves, fronts with their class and opening direction,
-// objects with their class, and the sensor path; SVG.
-std::string planSvg(const nlohmann::json& map);
 
 }  // namespace kitchenmap

@@ -15,6 +15,7 @@
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
 #include "semantic_map/map_reader.h"
+#include "semantic_map/plan.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap {
@@ -244,6 +245,7 @@ void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapPa
   writeObstacleOctomap(out.file("obstacles.bt"), r.merged.model.cloud, floor, params.obstacle_resolution);
   writeFileAtomically(out.file("kitchen.urdf"), [&](std::ostream& o) { o << kitchenUrdf(r.map); });
   writeFileAtomically(out.file("plan.svg"), [&](std::ostream& o) { o << planSvg(r.map); });
+  writeFileAtomically(out.file("plan.png"), [&](std::ostream& o) { o << planPng(r.map); });
   writeFileAtomically(out.file("report.md"), [&](std::ostream& o) { o << reportOf(r); });
   writeMeshes(out.file("meshes"), r);
   out.commit();

@@ -39,8 +39,9 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
                    const std::string& session_name);
 
 // OUT_DIR/semantic_map.json, model.pcd (label, instance), poses.json, obstacles.bt, kitchen.urdf,
-// plan.svg, report.md and meshes/ (a PLY per front, table, shelf and object). Written into a fresh directory beside OUT_DIR that then replaces it, so a
-// failed run leaves a previous OUT_DIR as it was.
+// plan.svg, plan.png, report.md and meshes/ (a PLY per front, table, shelf and object). Written
+// into a fresh directory beside OUT_DIR that then replaces it, so a failed run leaves a previous
+// OUT_DIR as it was.
 void writeMapOutputs(const std::string& out_dir, const MapResult& result, const MapParams& params);
 
 }  // namespace kitchenmap

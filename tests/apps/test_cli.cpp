@@ -247,8 +247,9 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   const CloudData model = readCloud(d.file("out/model.pcd"));
   EXPECT_GT(model.size(), 10000u);
   ASSERT_TRUE(model.fields.label);
-  for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "report.md"})
+  for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "plan.png", "report.md"})
     EXPECT_TRUE(std::filesystem::exists(d.file(std::string("out/") + file))) << file;
+  EXPECT_EQ(test::readText(d.file("out/plan.png")).substr(1, 3), "PNG");
   for (const auto& part : map["furniture"])
     if (part.contains("mesh")) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + part["mesh"].get<std::string>())));
   for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + object["mesh"].get<std::string>())));
