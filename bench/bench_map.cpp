@@ -41,13 +41,16 @@ void runOne(int views, int columns, int rows, bool hide_poses, int threads, cons
   const nlohmann::json s = sim::evaluateMap(truth, r.map, "map");
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
+  const auto figure = [&](const char* key) { return s[key].is_number() ? s[key].get<double>() : 0.0; };
   double worst_translation = 0;
-  for (const auto& scan : s["scans"]) worst_translation = std::max(worst_translation, scan.value("translation_mm", 0.0));
+  for (const auto& scan : s["scans"])
+    if (scan.contains("translation_mm") && scan["translation_mm"].is_number())
+      worst_translation = std::max(worst_translation, scan["translation_mm"].get<double>());
   std::printf("  %2d scans %7.0fk points/scan  %6.1f s (%.2f s/scan)  peak %5.0f MB  left out %zu  worst scan %.0f mm  "
               "fronts recall %.2f precision %.2f  tables %.2f (height error %.1f mm)  objects recall %.2f class %.2f\n",
               views, double(simulated.points) / views / 1000, seconds, seconds / views, usage.ru_maxrss / 1024.0, r.left_out.size(),
-              worst_translation, s["front_recall"].get<double>(), s["front_precision"].get<double>(), s["table_recall"].get<double>(),
-              1000 * s.value("table_height_error", 0.0), s["object_recall"].get<double>(), s["object_class_accuracy"].get<double>());
+              worst_translation, figure("front_recall"), figure("front_precision"), figure("table_recall"),
+              1000 * figure("table_height_error"), figure("object_recall"), figure("object_class_accuracy"));
   std::fflush(stdout);
 }
 

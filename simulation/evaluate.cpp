@@ -191,6 +191,17 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
   return {{"object_recall", share(matched, truth.at("objects").size())}, {"object_class_accuracy", share(correct, matched)}};
 }
 
+// The map -> world transform that puts the map's first scan (by file name) at its true pose:
+// the map frame of a session without poses is anchored on scan 0 (formats.md section 1).
+std::optional<Eigen::Isometry3d> alignByFirstScan(const nlohmann::json& truth, const nlohmann::json& map, const std::string& map_name) {
+  if (!map.contains("scans") || !map["scans"].is_array() || map["scans"].empty()) return std::nullopt;
+  const auto& first = map["scans"][0];
+  for (const auto& s : truth.at("scans"))
+    if (s.at("file") == first.value("file", "") && first.contains("pose"))
+      return poseFromJson(s.at("pose"), "ground truth scans") * poseFromJson(first["pose"], map_name + ": scans").inverse();
+  return std::nullopt;
+}
+
 nlohmann::json scoreScans(const nlohmann::json& truth, const nlohmann::json& map, const Eigen::Isometry3d& t,
                           const std::string& map_name) {
   nlohmann::json per_scan = nlohmann::json::array();
@@ -225,7 +236,8 @@ nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& ma
     throw InputError(map_name, std::string("malformed front: ") + e.what());
   }
   const bool aligned = map.value("frame", "world") != "world";
-  const Eigen::Isometry3d t = aligned ? alignByFronts(true_fronts, map_fronts, p) : Eigen::Isometry3d::Identity();
+  const std::optional<Eigen::Isometry3d> by_scan = aligned ? alignByFirstScan(truth, map, map_name) : std::nullopt;
+  const Eigen::Isometry3d t = !aligned ? Eigen::Isometry3d::Identity() : by_scan ? *by_scan : alignByFronts(true_fronts, map_fronts, p);
   const std::vector<FrontRecord> placed = movedAll(map_fronts, t);
   const auto pairs = matchFronts(true_fronts, placed, p);
   std::size_t same_class = 0, same_articulation = 0, matched_seen = 0, matched_opened = 0, same_opened_articulation = 0;
@@ -245,7 +257,8 @@ nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& ma
   const auto opened = std::count_if(true_fronts.begin(), true_fronts.end(), [](const FrontRecord& f) { return f.opened; });
   nlohmann::json scores = {
       {"format", "kitchenmap-evaluation/1"},
-      {"aligned_from_fronts", aligned},
+      {"aligned_from_fronts", aligned && !by_scan},
+      {"aligned_from_first_scan", by_scan.has_value()},
       {"fronts_true", true_fronts.size()},
       {"fronts_mapped", map_fronts.size()},
       {"fronts_seen", seen},

@@ -222,11 +222,18 @@ TEST(Evaluate, AMovedMapScoresOneAfterAlignment) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1).normalized()).toRotationMatrix();
   t.translation() = Eigen::Vector3d(1.5, -2, 0.3);
-  const nlohmann::json s = evaluateMap(truth, movedMap(perfectMap(truth), t), "map");
-  EXPECT_TRUE(s["aligned_from_fronts"].get<bool>());
+  nlohmann::json moved = movedMap(perfectMap(truth), t);
+  // With its scans the map is anchored on its first scan; without them, on its fronts.
+  nlohmann::json s = evaluateMap(truth, moved, "map");
+  EXPECT_TRUE(s["aligned_from_first_scan"].get<bool>());
   EXPECT_NEAR(s["score"].get<double>(), 1.0, 1e-9);
   EXPECT_LT(s["corner_error"].get<double>(), 1e-6);
   EXPECT_LT(s["scans"][1]["translation_mm"].get<double>(), 1e-3);
+  moved["scans"] = nlohmann::json::array();
+  s = evaluateMap(truth, moved, "map");
+  EXPECT_TRUE(s["aligned_from_fronts"].get<bool>());
+  EXPECT_NEAR(s["score"].get<double>(), 1.0, 1e-9);
+  EXPECT_LT(s["corner_error"].get<double>(), 1e-6);
 }
 
 TEST(Evaluate, AShiftedFrontStopsMatching) {
