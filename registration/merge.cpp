@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
-#include "core/normals.h"
 #include "core/cloud_io.h"
+#include "core/normals.h"
 #include "core/pose_json.h"
 #include "core/progress.h"
 #include "core/voxel_reduction.h"
@@ -145,9 +145,7 @@ void estimateModelNormals(Cloud& model, double radius, int threads) {
   normals.threads = threads;
   estimateNormals(model, normals);
   for (std::size_t i = 0; i < model.size(); ++i)
-    if (model[i].getNormalVector3fMap().dot(towards_sensors[i]) < 0) {
-      model[i].getNormalVector3fMap() *= -1;
-    }
+    if (model[i].getNormalVector3fMap().dot(towards_sensors[i]) < 0) model[i].getNormalVector3fMap() *= -1;
 }
 
 // The registered scans of one state fused into one cloud on the model's voxel grid (each scan
@@ -190,7 +188,8 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
     const Scan scan = loadScan(session.scans[i]);
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
     prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
-    if (const auto& sensor_pose = session.scans[i].sensor_pose) priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
+    if (const auto& sensor_pose = session.scans[i].sensor_pose)
+      priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
                                   : placeScan(session, i, prepared, result.scans, params, poses, edges));
     progress.advance();
