@@ -180,7 +180,9 @@ class DirectoryReplacement {
  public:
   explicit DirectoryReplacement(const std::string& out) : out_(out) {
     const fs::path parent = fs::absolute(out_).parent_path();
-    if (!fs::is_directory(parent)) throw OutputError(out_, "its parent directory does not exist");
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (!fs::is_directory(parent)) throw OutputError(out_, "cannot create its parent directory");
     staging_ = (parent / (fs::path(out_).filename().string() + ".partial-" + std::to_string(::getpid()))).string();
     fs::remove_all(staging_);
     if (!fs::create_directories(staging_)) throw OutputError(out_, "cannot create a directory beside it");

@@ -229,12 +229,12 @@ bool toolAccepts(const std::string& command) { return std::system((command + " >
 
 TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   test::ScratchDir d;
-  const Outcome o = run("map --quiet --json -o " + d.file("out"));
+  const Outcome o = run("map --quiet --json -o " + d.file("maps/demo"));  // OUT and its parent are created
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto figures = nlohmann::json::parse(o.out);
   EXPECT_EQ(figures["scans"], 6);
   EXPECT_EQ(figures["frame"], "world");
-  const auto map = nlohmann::json::parse(test::readText(d.file("out/semantic_map.json")));
+  const auto map = nlohmann::json::parse(test::readText(d.file("maps/demo/semantic_map.json")));
   EXPECT_EQ(map["format"], "kitchenmap-semantic-map/1");
   ASSERT_EQ(map["scans"].size(), 6u);
   EXPECT_EQ(map["scans"][0]["status"], "ok");
@@ -244,18 +244,18 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
     EXPECT_NE(object["class"], "unknown");  // classified with data/object_model.json
     EXPECT_EQ(object["ranking"].size(), 6u);
   }
-  const CloudData model = readCloud(d.file("out/model.pcd"));
+  const CloudData model = readCloud(d.file("maps/demo/model.pcd"));
   EXPECT_GT(model.size(), 10000u);
   ASSERT_TRUE(model.fields.label);
   for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "plan.png", "report.md"})
-    EXPECT_TRUE(std::filesystem::exists(d.file(std::string("out/") + file))) << file;
-  EXPECT_EQ(test::readText(d.file("out/plan.png")).substr(1, 3), "PNG");
+    EXPECT_TRUE(std::filesystem::exists(d.file(std::string("maps/demo/") + file))) << file;
+  EXPECT_EQ(test::readText(d.file("maps/demo/plan.png")).substr(1, 3), "PNG");
   for (const auto& part : map["furniture"])
-    if (part.contains("mesh")) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + part["mesh"].get<std::string>())));
-  for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("out/" + object["mesh"].get<std::string>())));
+    if (part.contains("mesh")) EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + part["mesh"].get<std::string>())));
+  for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + object["mesh"].get<std::string>())));
   // The planners' own tools read the exports (Debian's liburdfdom-tools and octomap-tools).
-  EXPECT_TRUE(toolAccepts("check_urdf " + d.file("out/kitchen.urdf")));
-  EXPECT_TRUE(toolAccepts("convert_octree " + d.file("out/obstacles.bt") + " " + d.file("obstacles.ot")));
+  EXPECT_TRUE(toolAccepts("check_urdf " + d.file("maps/demo/kitchen.urdf")));
+  EXPECT_TRUE(toolAccepts("convert_octree " + d.file("maps/demo/obstacles.bt") + " " + d.file("obstacles.ot")));
 }
 
 TEST(Cli, AMapRunThatFailsLeavesThePreviousOutputAsItWas) {
