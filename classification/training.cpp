@@ -12,6 +12,24 @@
 namespace kitchenmap {
 namespace fs = std::filesystem;
 
+namespace {
+
+// The point clouds sampled from one mesh: per noise level, the whole surface and the partial views.
+std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SampleParams& p, std::uint64_t item) {
+  std::vector<Cloud> out;
+  Random random(p.seed, item);
+  for (double noise : p.noise) {
+    out.push_back(sampleSurface(mesh, p.step, noise, random));
+    ViewParams view = p.view;
+    view.step = p.step;
+    view.noise = noise;
+    for (int v = 0; v < p.views; ++v) out.push_back(partialView(mesh, view, random));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs) {
   std::vector<MeshFile> out;
   for (const std::string& dir : dirs) {
@@ -26,19 +44,6 @@ std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs) {
     if (found == 0) throw InputError(dir, "no meshes (.obj, .ply, .off, .stl) in its class folders");
   }
   std::sort(out.begin(), out.end(), [](const MeshFile& a, const MeshFile& b) { return std::tie(a.cls, a.path) < std::tie(b.cls, b.path); });
-  return out;
-}
-
-std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SampleParams& p, std::uint64_t item) {
-  std::vector<Cloud> out;
-  Random random(p.seed, item);
-  for (double noise : p.noise) {
-    out.push_back(sampleSurface(mesh, p.step, noise, random));
-    ViewParams view = p.view;
-    view.step = p.step;
-    view.noise = noise;
-    for (int v = 0; v < p.views; ++v) out.push_back(partialView(mesh, view, random));
-  }
   return out;
 }
 

@@ -36,7 +36,4 @@ struct SampleParams {
 LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams& sampling, const FeatureParams& features,
                         int threads = 0);
 
-// The point clouds sampled from one mesh (in the order trainingSet uses).
-std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SampleParams& params, std::uint64_t item);
-
 }  // namespace kitchenmap

@@ -74,13 +74,17 @@ nlohmann::json scansJson(const MergeResult& merged) {
   return scans;
 }
 
+Cloud pointsOf(const Cloud& model, const ObjectCandidate& object) {
+  Cloud points;
+  for (std::uint32_t i : object.points) points.push_back(model[i]);
+  return points;
+}
+
 void classifyObjects(MapResult& r, const MapParams& params) {
   if (params.object_model.empty()) return;
   const ObjectModel model = readObjectModel(params.object_model);
   for (const ObjectCandidate& o : r.environment.objects) {
-    Cloud points;
-    for (std::uint32_t i : o.points) points.push_back(r.merged.model.cloud[i]);
-    r.object_classes.push_back(classifyPoints(model, points));
+    r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o)));
   }
 }
 
@@ -142,8 +146,7 @@ void writeMeshes(const std::string& dir, const MapResult& r) {
   for (const auto& f : r.map["furniture"])
     if (f.contains("mesh")) sim::writePlyMesh(dir + "/" + f["id"].get<std::string>() + ".ply", planarMesh(f));
   for (std::size_t k = 0; k < r.environment.objects.size(); ++k) {
-    Cloud points;
-    for (std::uint32_t i : r.environment.objects[k].points) points.push_back(r.merged.model.cloud[i]);
+    const Cloud points = pointsOf(r.merged.model.cloud, r.environment.objects[k]);
     sim::writePlyMesh(dir + "/o" + std::to_string(k) + ".ply", reconstructSurface(points));
   }
 }
