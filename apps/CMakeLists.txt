@@ -2,6 +2,7 @@
 add_executable(kitchenmap
   main.cpp
   command.cpp
+  json_config.cpp
   cmd_acquire.cpp
   cmd_align.cpp
   cmd_cloud.cpp
@@ -12,6 +13,7 @@ add_executable(kitchenmap
   cmd_resample.cpp
   cmd_segment.cpp
   cmd_simulate.cpp
+  environment_options.cpp
   registration_options.cpp
 )
 target_compile_definitions(kitchenmap PRIVATE KITCHENMAP_DATA_DIR="${KITCHENMAP_DATA}")

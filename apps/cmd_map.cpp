@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "apps/environment_options.h"
 #include "apps/registration_options.h"
-#include "core/pose_json.h"
 #include "semantic_map/map_job.h"
 
 namespace kitchenmap::app {
@@ -20,19 +20,6 @@ struct MapOptions {
   MapParams map;
   CommonOptions common;
 };
-
-nlohmann::json effectiveConfig(const MapOptions& o) {
-  const MapParams& m = o.map;
-  const EnvironmentParams& e = m.environment;
-  return {{"trust_poses", m.merge.trust_poses}, {"model_voxel", m.merge.model_voxel},
-          {"model_normal_radius", m.merge.model_normal_radius}, {"neighbours", m.merge.neighbours},
-          {"loop_closures", m.merge.loop_closures}, {"prior_sigma", m.merge.prior_sigma},
-          {"registration_voxel", m.merge.registration.voxel}, {"up", vectorToJson(e.support.up)},
-          {"min_table_height", e.support.min_table_height}, {"max_table_height", e.support.max_table_height},
-          {"min_front_width", e.fronts.min_width}, {"max_front_width", e.fronts.max_width},
-          {"min_front_height", e.fronts.min_height}, {"max_front_height", e.fronts.max_height},
-          {"object_model", m.object_model}, {"obstacle_resolution", m.obstacle_resolution}, {"threads", o.common.threads}};
-}
 
 void printTimings(const MapResult& r) {
   std::fprintf(stderr, "%-26s %8s\n", "stage", "seconds");
@@ -53,18 +40,22 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_flag("--trust-poses", o->map.merge.trust_poses, "When every scan has a sensor pose, use those poses without registering");
   sub->add_option("--model-voxel", o->map.merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--obstacle-resolution", o->map.obstacle_resolution, "OctoMap leaf size in metres")->capture_default_str();
-  sub->add_option("--min-table-height", o->map.environment.support.min_table_height, "Tables: lowest top above the ground (m)")->capture_default_str();
-  sub->add_option("--max-table-height", o->map.environment.support.max_table_height, "Tables: highest top above the ground (m)")->capture_default_str();
+  sub->add_option("--model-resample-step", o->map.model_resample_step, "RMLS resampling of the fused models at this step before environment modelling (m; 0: off)")->capture_default_str();
+  sub->add_option("--object-resample-step", o->map.object_resample_step, "RMLS resampling of each object's points before meshing (m; 0: off)")->capture_default_str();
+  sub->add_option("--neighbours", o->map.merge.neighbours, "Scans before each one that it is registered against")->capture_default_str()->group("Registration");
+  sub->add_option("--loop-closures", o->map.merge.loop_closures, "Earlier scans beyond those it is also registered against")->capture_default_str()->group("Registration");
+  sub->add_option("--model-normal-radius", o->map.merge.model_normal_radius, "Neighbourhood of the fused model's normals (m)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addRegistrationOptions(*sub, o->map.merge.registration);
+  addEnvironmentOptions(*sub, o->map.environment);
   addCommonOptions(*sub, o->common);
-  onChosen(*sub, o->common, run, [o] {
+  onChosen(*sub, o->common, run, [o, sub] {
     const std::string session_dir = o->session.empty() ? defaultSessionDirectory() : o->session;
     if (o->no_classify) o->map.object_model.clear();
     o->map.seed = o->common.seed;
     o->map.threads = o->common.threads;
     const Session session = readSession(session_dir);
-    const MapResult r = buildMap(session, o->map, effectiveConfig(*o), session_dir);
+    const MapResult r = buildMap(session, o->map, effectiveOptions(*sub), session_dir);
     writeMapOutputs(o->out, r, o->map);
     if (!o->common.quiet) {
       for (const std::string& l : r.left_out) std::fprintf(stderr, "kitchenmap: %s, left out of the map\n", l.c_str());

@@ -1,5 +1,6 @@
 // Object classification (formats.md section 3): make-meshes (procedural training meshes), train
-// (a classifier from DIR/<class>/ meshes) and classify (one object's points).
+// (a classifier from DIR/<class>/ meshes) and classify (one object's points); same-object (is an
+// observation a known object, by registration and the Mahalanobis distance of the residuals).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "classification/known_object.h"
 #include "classification/model_file.h"
 #include "classification/procedural_meshes.h"
 #include "classification/training.h"
@@ -36,6 +38,23 @@ struct TrainOptions {
   FeatureParams features;
   CommonOptions common;
 };
+
+struct SameObjectOptions {
+  std::string mesh, cloud, up = "auto";
+  double scale = 0;
+  bool json = false;
+  KnownObjectParams known;
+  CommonOptions common;
+};
+
+sim::MeshNormalisation normalisationFrom(const std::string& up, double scale) {
+  sim::MeshNormalisation n;
+  if (up == "y") n.up = sim::MeshNormalisation::Up::Y;
+  else if (up == "z") n.up = sim::MeshNormalisation::Up::Z;
+  else if (up != "auto") throw InputError("--up", "expected auto, y or z");
+  n.scale = scale;
+  return n;
+}
 
 struct ClassifyOptions {
   std::string model, cloud;
@@ -74,10 +93,7 @@ std::function<std::unique_ptr<Classifier>()> sameKind(const std::string& kind, c
 
 int train(TrainOptions& o) {
   o.sampling.seed = o.features.seed = o.common.seed;
-  if (o.up == "y") o.sampling.normalisation.up = sim::MeshNormalisation::Up::Y;
-  else if (o.up == "z") o.sampling.normalisation.up = sim::MeshNormalisation::Up::Z;
-  else if (o.up != "auto") throw InputError("--up", "expected auto, y or z");
-  o.sampling.normalisation.scale = o.scale;
+  o.sampling.normalisation = normalisationFrom(o.up, o.scale);
   const std::vector<MeshFile> meshes = findTrainingMeshes(o.dirs);
   const LabelledSet set = trainingSet(meshes, o.sampling, o.features, o.common.threads);
   SvmParams svm;
@@ -149,6 +165,8 @@ void addTrainCommand(CLI::App& app, Run& run) {
   sub->add_option("--scale", o->scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
   sub->add_option("--folds", o->folds, "Cross-validation folds (over meshes for the confusion matrix)")->capture_default_str();
   sub->add_option("--pairs", o->features.pairs, "Point pairs per object histogram")->capture_default_str();
+  sub->add_option("--outlier-stddev", o->features.outlier_stddev, "Statistical outlier removal of every sample and object first (d; 0: off)")->capture_default_str();
+  sub->add_option("--resample-step", o->features.resample_step, "RMLS resampling of every sample and object at this step, metres (0: off)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] { return train(*o); });
@@ -175,6 +193,36 @@ void addClassifyCommand(CLI::App& app, Run& run) {
       std::printf("probability: %.4f\n", r.probability());
       if (r.classes.size() > 1) std::printf("runner-up: %s %.4f\n", r.classes[1].first.c_str(), r.classes[1].second);
     }
+    return static_cast<int>(kSuccess);
+  });
+}
+
+void addSameObjectCommand(CLI::App& app, Run& run) {
+  auto o = std::make_shared<SameObjectOptions>();
+  CLI::App* sub = app.add_subcommand("same-object", "Tells whether an object's points (z up, metres) are the object of a mesh");
+  sub->add_option("MESH", o->mesh, "The known object's mesh (.obj, .ply, .off, .stl)")->required();
+  sub->add_option("CLOUD", o->cloud, "The observed object's points")->required();
+  sub->add_option("--up", o->up, "Up axis of the mesh: auto, y or z")->capture_default_str();
+  sub->add_option("--scale", o->scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
+  sub->add_option("--views", o->known.training_views, "Views of the mesh that set the residual statistics")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--noise", o->known.view.noise, "Range noise of those views, metres")->capture_default_str();
+  sub->add_option("--sigmas", o->known.threshold_sigmas, "Accept scores up to the views' mean + this many sd")->capture_default_str();
+  sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  addCommonOptions(*sub, o->common);
+  onChosen(*sub, o->common, run, [o] {
+    o->known.seed = o->common.seed;
+    const sim::TriangleMesh mesh = sim::readMeshStanding(o->mesh, normalisationFrom(o->up, o->scale));
+    const CloudData data = readCloud(o->cloud);
+    if (data.size() < 10) throw InputError(o->cloud, "fewer than 10 points: nothing to compare");
+    KnownObject known;
+    {
+      Progress progress("learn the known object", 1);
+      known = learnKnownObject(mesh, o->known);
+    }
+    const ObservationTest t = testObservation(known, data.cloud, o->known);
+    printFigures({{"same_object", t.same_object}, {"score", t.score}, {"threshold", t.threshold},
+                  {"matched_share", t.matched_share}, {"observation_to_mesh", matrixJson(t.observation_to_model)}},
+                 o->json);
     return static_cast<int>(kSuccess);
   });
 }

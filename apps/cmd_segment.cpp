@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "apps/environment_options.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/normals.h"
-#include "core/pose_json.h"
 #include "semantic_map/map_document.h"
 #include "semantic_map/map_reader.h"
 
@@ -43,16 +43,6 @@ CloudData withNormals(const std::string& file, int threads) {
   return data;
 }
 
-nlohmann::json configJson(const SegmentOptions& o) {
-  const EnvironmentParams& e = o.environment;
-  return {{"tabletop", e.tabletop}, {"up", vectorToJson(e.support.up)}, {"min_table_height", e.support.min_table_height},
-          {"max_table_height", e.support.max_table_height}, {"min_area", e.support.planes.min_area},
-          {"plane_distance", e.support.planes.inlier_distance}, {"min_front_width", e.fronts.min_width},
-          {"max_front_width", e.fronts.max_width}, {"min_front_height", e.fronts.min_height},
-          {"max_front_height", e.fronts.max_height}, {"cluster_distance", e.objects.cluster_distance},
-          {"max_object_height", e.objects.max_height}, {"open", o.open_cloud}};
-}
-
 }  // namespace
 
 void addSegmentCommand(CLI::App& app, Run& run) {
@@ -64,19 +54,10 @@ void addSegmentCommand(CLI::App& app, Run& run) {
   sub->add_option("--open", o->open_cloud, "The same place with fronts opened, registered to CLOUD: tells how the fronts move");
   sub->add_flag("--tabletop", e.tabletop, "A table-top view: up is the normal of the dominant plane, which is the table");
   sub->add_option("--up", o->up, "Up direction X,Y,Z (default 0,0,1)");
-  sub->add_option("--min-table-height", e.support.min_table_height, "Tables: lowest top above the ground (m)")->capture_default_str();
-  sub->add_option("--max-table-height", e.support.max_table_height, "Tables: highest top above the ground (m)")->capture_default_str();
-  sub->add_option("--min-area", e.support.planes.min_area, "Smallest horizontal surface kept (square metres)")->capture_default_str();
-  sub->add_option("--plane-distance", e.support.planes.inlier_distance, "WRANSAC band of a plane (m)")->capture_default_str();
-  sub->add_option("--min-front-width", e.fronts.min_width, "Narrowest front (m)")->capture_default_str();
-  sub->add_option("--max-front-width", e.fronts.max_width, "Widest front (m)")->capture_default_str();
-  sub->add_option("--min-front-height", e.fronts.min_height, "Lowest front, e.g. a drawer (m)")->capture_default_str();
-  sub->add_option("--max-front-height", e.fronts.max_height, "Tallest front (m)")->capture_default_str();
-  sub->add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str();
-  sub->add_option("--max-object-height", e.objects.max_height, "Highest object point above its table (m)")->capture_default_str();
+  addEnvironmentOptions(*sub, e);
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addCommonOptions(*sub, o->common);
-  onChosen(*sub, o->common, run, [o] {
+  onChosen(*sub, o->common, run, [o, sub] {
     const CloudData data = withNormals(o->cloud, o->common.threads);
     EnvironmentParams& e = o->environment;
     e.seed = o->common.seed;
@@ -85,7 +66,7 @@ void addSegmentCommand(CLI::App& app, Run& run) {
     std::optional<CloudData> open;
     if (!o->open_cloud.empty()) open = readCloud(o->open_cloud);
     const EnvironmentModel m = modelEnvironment(data.cloud, e, open ? &open->cloud : nullptr);
-    const nlohmann::json doc = environmentDocument(m, {o->cloud, o->common.seed, configJson(*o)});
+    const nlohmann::json doc = environmentDocument(m, {o->cloud, o->common.seed, effectiveOptions(*sub)});
     requireValidMap(doc, "segments.json");
     ensureDirectory(o->out);
     writeCloud(o->out + "/labels.pcd", inFileLayout(data), {{"label", inFileLayout(data, pointLabels(data, m), 0)}});

@@ -19,8 +19,9 @@ void addCommonOptions(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--seed", o.seed, "Seed of every random choice (results are the same for the same seed)")
       ->capture_default_str();
   sub.add_option("--threads", o.threads, "Worker threads (0: all hardware threads)")->capture_default_str();
-  sub.add_flag("--print-config", o.print_config, "Print the effective options as a config file and exit");
-  sub.footer("Options may also come from --config FILE (TOML/INI; this command's section is [" + sub.get_name() + "]).");
+  sub.add_flag("--print-config", o.print_config, "Print the effective options as a JSON config file and exit");
+  sub.footer("Options may also come from --config FILE (JSON: this command's object is \"" + sub.get_name() +
+             "\"; or TOML/INI: its section is [" + sub.get_name() + "]).");
   sub.parse_complete_callback([&o] { setProgressEnabled(!o.quiet); });
 }
 
@@ -31,11 +32,19 @@ void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body) {
       return;
     }
     run = [&sub] {
-      // The root app prints the chosen subcommand's section, the form --config reads back.
-      std::fputs(sub.get_parent()->config_to_str(true, true).c_str(), stdout);
+      // The chosen subcommand's object, in the form --config reads back.
+      std::printf("%s\n", nlohmann::json({{sub.get_name(), effectiveOptions(sub)}}).dump(2).c_str());
       return static_cast<int>(kSuccess);
     };
   });
+}
+
+nlohmann::json effectiveOptions(const CLI::App& sub) {
+  // The root app writes every subcommand's options (CLI11 decides which are configurable).
+  nlohmann::json all = nlohmann::json::parse(sub.get_parent()->config_to_str(true, false));
+  nlohmann::json mine = all.value(sub.get_name(), nlohmann::json::object());
+  for (const char* flag : {"print-config", "quiet"}) mine.erase(flag);
+  return mine;
 }
 
 void printFigures(const nlohmann::json& figures, bool json) {

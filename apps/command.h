@@ -30,6 +30,10 @@ void addCommonOptions(CLI::App& sub, CommonOptions& options);
 // --print-config was given. `options` must outlive the run.
 void onChosen(CLI::App& sub, const CommonOptions& options, Run& run, Run body);
 
+// The effective options of `sub` (config file, then command line, then defaults) as the JSON
+// object that --print-config prints under the subcommand's name; run-only flags left out.
+nlohmann::json effectiveOptions(const CLI::App& sub);
+
 // Prints a command's figures: one JSON object with --json, else a "key: value" line each.
 void printFigures(const nlohmann::json& figures, bool json);
 
@@ -56,6 +60,7 @@ void addSegmentCommand(CLI::App& app, Run& run);
 void addMakeMeshesCommand(CLI::App& app, Run& run);
 void addTrainCommand(CLI::App& app, Run& run);
 void addClassifyCommand(CLI::App& app, Run& run);
+void addSameObjectCommand(CLI::App& app, Run& run);
 void addMapCommand(CLI::App& app, Run& run);
 
 // The embedded demo session shipped in data/.

@@ -5,6 +5,7 @@
 #include <new>
 
 #include "apps/command.h"
+#include "apps/json_config.h"
 #include "core/errors.h"
 
 int main(int argc, char** argv) {
@@ -12,9 +13,11 @@ int main(int argc, char** argv) {
   CLI::App app{"kitchenmap: semantic object maps of kitchens from 3D scans", "kitchenmap"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "kitchenmap " KITCHENMAP_VERSION);
-  // One config file for all subcommands: a TOML/INI section per subcommand ([filter] k = 30).
-  // Fallthrough lets `kitchenmap filter --config FILE` reach the root app's --config.
-  app.set_config("--config", "", "Read option values from a TOML/INI file, one [section] per subcommand");
+  // One config file for all subcommands: a JSON object per subcommand ({"filter": {"k": 30}}) or a
+  // TOML/INI section ([filter] k = 30). Fallthrough lets `kitchenmap filter --config FILE` reach
+  // the root app's --config.
+  app.set_config("--config", "", "Read option values from a JSON or TOML/INI file, one object or [section] per subcommand");
+  app.config_formatter(std::make_shared<app::JsonOrTomlConfig>());
   app.fallthrough();
   app::Run run;
   app::addInfoCommand(app, run);
@@ -33,6 +36,7 @@ int main(int argc, char** argv) {
   app::addMakeMeshesCommand(app, run);
   app::addTrainCommand(app, run);
   app::addClassifyCommand(app, run);
+  app::addSameObjectCommand(app, run);
   app::addMapCommand(app, run);
   try {
     app.parse(argc, argv);
@@ -44,6 +48,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::Success& e) {
     return app::kSuccess;
+  } catch (const CLI::ConfigError& e) {
+    std::fprintf(stderr, "kitchenmap: %s: %s\n", app.get_config_ptr()->as<std::string>().c_str(), e.what());
+    return app::kBadInput;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "kitchenmap: %s (see --help)\n", e.what());
     return app::kBadInput;

@@ -8,7 +8,11 @@ namespace {
 template <typename Enum>
 CLI::Option* addChoice(CLI::App& sub, const std::string& name, Enum& value, const std::map<std::string, Enum>& choices,
                        const std::string& help) {
-  return sub.add_option(name, value, help)->transform(CLI::CheckedTransformer(choices, CLI::ignore_case))->capture_default_str();
+  CLI::Option* option = sub.add_option(name, value, help)->transform(CLI::CheckedTransformer(choices, CLI::ignore_case));
+  // The default by name, as --print-config and --help show it (CLI11 would print the number).
+  for (const auto& [key, choice] : choices)
+    if (choice == value) option->default_str(key);
+  return option;
 }
 
 }  // namespace

@@ -2,13 +2,16 @@
 // meshes in ../shared/data/meshes/; SVM beside k-NN and naive Bayes on the same split; feature
 // timing beside PCL's PFH and FPFH on the same points.
 //
-//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2] [--osd-only]
+//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2] [--outlier-stddev D]
+//                                     [--resample-step S] [--osd-only [--model MODEL]]
+//   build/bench/bench_classification --known-objects [--views 10]
 //
 // Training: `make-meshes` shapes (per-class meshes per class), sampled as `train` samples them.
 // Test: for each real mesh, `views` partial views from random viewpoints above the horizon with
 // 1 mm range noise. Also: cross-validated accuracy (folds over meshes) when the real meshes are
 // added to training; and the OSD scenes' objects classified by the shipped model (--osd-only: that
-// part alone).
+// part alone). --known-objects: each real mesh as a known object, tested against new views of
+// itself and of the others (the Mahalanobis test of classification/known_object.h).
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +22,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "bench/timing.h"
+#include "classification/known_object.h"
 #include "classification/model_file.h"
 #include "classification/procedural_meshes.h"
 #include "classification/training.h"
@@ -127,19 +131,74 @@ void classifyOsdSegments(const std::string& model_path) {
   std::printf("  accuracy %.3f (%d of %d segments)\n", total ? double(right) / total : 0.0, right, total);
 }
 
+// Each real mesh learnt as a known object; `views` new partial views of every mesh (1 mm noise,
+// turned and moved) tested against it. Rows: the known object; columns: whose views; cells: how
+// many were accepted as the known object.
+void testKnownObjects(const std::vector<MeshFile>& meshes, int views) {
+  const KnownObjectParams params;
+  std::vector<sim::TriangleMesh> shapes;
+  for (const MeshFile& m : meshes) shapes.push_back(sim::readMeshStanding(m.path));
+  std::vector<std::vector<Cloud>> observations(shapes.size());
+  for (std::size_t m = 0; m < shapes.size(); ++m)
+    for (int v = 0; v < views; ++v) {
+      Random random(7, m * 1000 + std::size_t(v));
+      ViewParams view = params.view;
+      Cloud cloud = partialView(shapes[m], view, random);
+      const Eigen::Affine3f t = Eigen::Translation3f(float(random.uniform()), float(random.uniform()), 0.9f) *
+                                Eigen::AngleAxisf(float(6.3 * random.uniform()), Eigen::Vector3f::UnitZ());
+      for (Point& p : cloud) p.getVector3fMap() = t * p.getVector3fMap();
+      observations[m].push_back(cloud);
+    }
+  std::printf("known-object test: views accepted as the known object (rows: known object, columns: whose views, %d each)\n%10s", views, "");
+  for (const MeshFile& m : meshes) std::printf(" %8.8s", m.cls.c_str());
+  std::printf("   learn s  test ms\n");
+  int same_accepted = 0, other_accepted = 0, same_total = 0, other_total = 0;
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    KnownObject known;
+    const double learn = bench::secondsOf([&] { known = learnKnownObject(shapes[k], params); });
+    std::printf("%10.10s", meshes[k].cls.c_str());
+    double test_seconds = 0;
+    for (std::size_t m = 0; m < shapes.size(); ++m) {
+      int accepted = 0;
+      for (const Cloud& o : observations[m]) {
+        ObservationTest t;
+        test_seconds += bench::secondsOf([&] { t = testObservation(known, o, params); });
+        accepted += t.same_object;
+      }
+      std::printf(" %8d", accepted);
+      (m == k ? same_accepted : other_accepted) += accepted;
+      (m == k ? same_total : other_total) += views;
+    }
+    std::printf("   %7.2f  %7.1f\n", learn, 1000 * test_seconds / double(shapes.size() * std::size_t(views)));
+  }
+  std::printf("  same object accepted %d of %d (%.3f); another object accepted %d of %d (%.3f)\n", same_accepted, same_total,
+              double(same_accepted) / same_total, other_accepted, other_total, double(other_accepted) / other_total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int per_class = 20, views = 10, threads = 2;
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--osd-only")) {
-      classifyOsdSegments(KITCHENMAP_DATA_DIR "/object_model.json");
-      return 0;
-    }
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--per-class")) per_class = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+  bool osd_only = false, known_objects = false;
+  std::string osd_model = KITCHENMAP_DATA_DIR "/object_model.json";
+  FeatureParams features;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--osd-only")) osd_only = true;
+    else if (!std::strcmp(argv[i], "--known-objects")) known_objects = true;
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--per-class")) per_class = std::atoi(argv[++i]);
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--views")) views = std::atoi(argv[++i]);
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[++i]);
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--model")) osd_model = argv[++i];
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--outlier-stddev")) features.outlier_stddev = std::atof(argv[++i]);
+    else if (i + 1 < argc && !std::strcmp(argv[i], "--resample-step")) features.resample_step = std::atof(argv[++i]);
+  }
+  if (osd_only) {
+    classifyOsdSegments(osd_model);
+    return 0;
+  }
+  if (known_objects) {
+    testKnownObjects(findTrainingMeshes({KITCHENMAP_SHARED_DATA "/meshes"}), views);
+    return 0;
   }
   const std::string root = (fs::temp_directory_path() / "kitchenmap_bench_classification").string();
   for (std::size_t c = 0; c < defaultClasses().size(); ++c) {
@@ -149,7 +208,6 @@ int main(int argc, char** argv) {
       sim::writePlyMesh(root + "/" + defaultClasses()[c] + "/" + std::to_string(k) + ".ply", makeKitchenware(defaultClasses()[c], random));
     }
   }
-  const FeatureParams features;
   const SampleParams sampling;
   const LabelledSet procedural = trainingSet(findTrainingMeshes({root}), sampling, features, threads);
   const std::vector<MeshFile> real_meshes = findTrainingMeshes({KITCHENMAP_SHARED_DATA "/meshes"});
@@ -173,7 +231,7 @@ int main(int argc, char** argv) {
   printConfusion("svm, procedural + real meshes, 5-fold cross-validation over meshes",
                  crossValidate(both, 5, [&] { return makeSvmClassifier(chosen); }));
   compareFeatureTimes(clouds, features, *svm, threads);
-  classifyOsdSegments(KITCHENMAP_DATA_DIR "/object_model.json");
+  classifyOsdSegments(osd_model);
   fs::remove_all(root);
   return 0;
 }

@@ -1,8 +1,9 @@
 // RMLS against PCL's MovingLeastSquares on surfaces of known geometry, side by side in one run:
 // error to the true surface (RMS, 95th percentile), coverage within 2 steps, and time.
 //
-//   build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only]
-// (the analytic plane, sphere and cylinder, then one real mesh per class from ../shared/data/meshes)
+//   build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only] [--surface NAME] [--seed N]
+// (the analytic plane, sphere and cylinder, then one real mesh per class from ../shared/data/meshes;
+// --surface keeps the surfaces whose name contains NAME, --seed draws other noise and outliers)
 //   build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]
 #include <algorithm>
 #include <chrono>
@@ -202,11 +203,15 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::string real;
   bool only_meshes = false;
+  std::string only_surface;
+  unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--step") && i + 1 < argc) step = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--real") && i + 1 < argc) real = argv[++i];
     else if (!std::strcmp(argv[i], "--meshes-only")) only_meshes = true;
+    else if (!std::strcmp(argv[i], "--surface") && i + 1 < argc) only_surface = argv[++i];
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
   }
   if (!real.empty()) {
     runTableScene(real, step);
@@ -237,7 +242,9 @@ int main(int argc, char** argv) {
   for (const auto& surface : surfaces)
     for (const Noise& c : cases) {
       if (only_meshes && surface->name().rfind("mesh", 0) != 0) continue;
+      if (surface->name().find(only_surface) == std::string::npos) continue;
       SurfaceSampling s;
+      s.seed = seed;
       s.noise_stddev = c.noise;
       s.sparse_outliers = c.sparse;
       s.clustered_outliers = c.clustered;

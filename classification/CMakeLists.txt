@@ -3,6 +3,7 @@
 # Bayes) with their model file.
 add_library(kitchenmap_classification
   classifiers.cpp
+  known_object.cpp
   mesh_sampling.cpp
   model_file.cpp
   object_mesh.cpp
@@ -12,4 +13,4 @@ add_library(kitchenmap_classification
   training.cpp
 )
 target_link_libraries(kitchenmap_classification PUBLIC kitchenmap_simulation nlohmann_json::nlohmann_json
-  PRIVATE svm CGAL::CGAL OpenMP::OpenMP_CXX)
+  PRIVATE kitchenmap_registration kitchenmap_resampling svm CGAL::CGAL OpenMP::OpenMP_CXX)

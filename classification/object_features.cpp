@@ -9,7 +9,9 @@
 #include "classification/pair_features.h"
 #include "core/errors.h"
 #include "core/normals.h"
+#include "core/outlier_removal.h"
 #include "core/random.h"
+#include "resampling/rmls.h"
 
 namespace kitchenmap {
 namespace {
@@ -25,6 +27,21 @@ Cloud thinned(const Cloud& points, int max_points) {
   Cloud out;
   for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
   return out;
+}
+
+// The preprocessing that real scans get: outlier removal, then RMLS resampling, each where enabled.
+Cloud preprocessed(const Cloud& points, const FeatureParams& p) {
+  Cloud cloud = points;
+  if (p.outlier_stddev > 0 && cloud.size() > 21) {
+    OutlierRemovalParams outliers{20, p.outlier_stddev, 1};
+    const std::vector<bool> keep = findStatisticalOutliers(cloud, outliers).inlier;
+    Cloud kept;
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (keep[i]) kept.push_back(cloud[i]);
+    cloud = std::move(kept);
+  }
+  if (p.resample_step > 0) cloud = resampleObjectPoints(cloud, p.resample_step, p.seed);
+  return cloud;
 }
 
 void orientNormals(Cloud& cloud, const NormalParams& p) {
@@ -59,24 +76,54 @@ void pairHistogram(const Cloud& cloud, const FeatureParams& p, double diagonal, 
     for (std::size_t i = 0; i < std::size_t(p.distance_bins) * a * a * a; ++i) out[i] /= total;
 }
 
-// The extents of the points seen from above along their principal axes, larger first.
-Eigen::Vector2d footprintExtents(const Cloud& cloud) {
+// The points seen from above in their principal axes: the footprint's box in that frame.
+struct Footprint {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Point& q : cloud) mean += Eigen::Vector2d(q.x, q.y);
-  mean /= double(cloud.size());
+  Eigen::Matrix2d axes = Eigen::Matrix2d::Identity();  // columns
+  Eigen::AlignedBox2d box;                               // in the axes' frame, about the mean
+  Eigen::Vector2d local(const Point& q) const { return axes.transpose() * (Eigen::Vector2d(q.x, q.y) - mean); }
+};
+
+Footprint footprintOf(const Cloud& cloud) {
+  Footprint f;
+  for (const Point& q : cloud) f.mean += Eigen::Vector2d(q.x, q.y);
+  f.mean /= double(cloud.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (const Point& q : cloud) {
-    const Eigen::Vector2d d = Eigen::Vector2d(q.x, q.y) - mean;
+    const Eigen::Vector2d d = Eigen::Vector2d(q.x, q.y) - f.mean;
     cov += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(cov);
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
-  for (const Point& q : cloud) {
-    const Eigen::Vector2d a = solver.eigenvectors().transpose() * (Eigen::Vector2d(q.x, q.y) - mean);
-    lo = lo.cwiseMin(a), hi = hi.cwiseMax(a);
-  }
-  const Eigen::Vector2d e = hi - lo;
+  f.axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors();
+  for (const Point& q : cloud) f.box.extend(f.local(q));
+  return f;
+}
+
+// The footprint's larger and smaller side.
+Eigen::Vector2d footprintExtents(const Footprint& f) {
+  const Eigen::Vector2d e = f.box.sizes();
   return {std::max(e.x(), e.y()), std::min(e.x(), e.y())};
+}
+
+// Open or closed at the top. Of the points over the middle of the footprint (within half its
+// half-sides of its centre): their share of all points, the share of them near the top (within
+// 15% of the height) and their mean depth below the top relative to the height. A can's lid or a
+// box's top lies at the top; a mug's, glass's or bowl's inside lies below it.
+void topOpenness(const Cloud& cloud, const Footprint& f, const Eigen::AlignedBox3d& box, double* out) {
+  const double height = std::max(box.sizes().z(), 1e-6);
+  const Eigen::Vector2d centre = f.box.center(), half = f.box.sizes() / 2;
+  std::size_t inner = 0, near_top = 0;
+  double depth = 0;
+  for (const Point& q : cloud) {
+    const Eigen::Vector2d a = (f.local(q) - centre).cwiseAbs();
+    if (a.x() > 0.5 * half.x() || a.y() > 0.5 * half.y()) continue;
+    const double below = (box.max().z() - q.z) / height;
+    ++inner;
+    near_top += below < 0.15;
+    depth += below;
+  }
+  out[0] = double(inner) / double(cloud.size());
+  out[1] = inner ? double(near_top) / double(inner) : 0.0;
+  out[2] = inner ? depth / double(inner) : 0.0;
 }
 
 // The object's width in `slices` equal height bands, each relative to the widest band: a
@@ -104,13 +151,14 @@ double hueOf(const Point& q) {
 
 std::size_t FeatureParams::size() const {
   return std::size_t(distance_bins) * angle_bins * angle_bins * angle_bins + curvature_bins + (color ? hue_bins : 0) + 3 +
-         std::size_t(profile_slices);
+         std::size_t(profile_slices) + (top_openness ? 3 : 0);
 }
 
 nlohmann::json toJson(const FeatureParams& p) {
   return {{"pairs", p.pairs}, {"distance_bins", p.distance_bins}, {"angle_bins", p.angle_bins},
           {"curvature_bins", p.curvature_bins}, {"max_curvature", p.max_curvature}, {"hue_bins", p.hue_bins},
           {"color", p.color}, {"normal_radius", p.normal_radius}, {"max_points", p.max_points}, {"profile_slices", p.profile_slices},
+          {"top_openness", p.top_openness}, {"outlier_stddev", p.outlier_stddev}, {"resample_step", p.resample_step},
           {"seed", p.seed}};
 }
 
@@ -128,19 +176,34 @@ FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& 
     p.max_points = j.at("max_points").get<int>();
     p.profile_slices = j.at("profile_slices").get<int>();
     p.seed = j.at("seed").get<std::uint64_t>();
+    // Absent in model files from before these were configurable: off.
+    p.top_openness = j.value("top_openness", false);
+    p.outlier_stddev = j.value("outlier_stddev", 0.0);
+    p.resample_step = j.value("resample_step", 0.0);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source, std::string("feature parameters: ") + e.what());
   }
   if (p.pairs < 1 || p.distance_bins < 1 || p.angle_bins < 1 || p.curvature_bins < 1 || p.hue_bins < 1 || p.max_points < 10 || p.profile_slices < 0 ||
-      !(p.normal_radius > 0) || !(p.max_curvature > 0))
+      !(p.normal_radius > 0) || !(p.max_curvature > 0) || p.outlier_stddev < 0 || p.resample_step < 0)
     throw InputError(source, "feature parameters out of range");
   return p;
+}
+
+Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed) {
+  if (points.size() < 10) return points;
+  RmlsParams rmls;
+  rmls.step = step;
+  rmls.radius_in_steps = 3;
+  rmls.threads = 1;  // objects are handled in parallel by the callers
+  rmls.seed = static_cast<unsigned>(seed);
+  Cloud resampled = resampleRmls(fromCloud(points), rmls).cloud.cloud;
+  return resampled.size() >= 10 ? resampled : points;
 }
 
 std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) {
   std::vector<double> out(p.size(), 0.0);
   if (points.size() < 10) return out;
-  Cloud cloud = thinned(points, p.max_points);
+  Cloud cloud = thinned(preprocessed(points, p), p.max_points);
   NormalParams normals;
   normals.radius = p.normal_radius;
   normals.threads = 1;  // objects are classified in parallel by the caller
@@ -160,11 +223,13 @@ std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) 
   // Upright size: height, and the footprint's larger and smaller side along its main axes, in
   // decimetres.
   double* size = second + p.curvature_bins + (p.color ? p.hue_bins : 0);
-  const Eigen::Vector2d footprint = footprintExtents(cloud);
+  const Footprint f = footprintOf(cloud);
+  const Eigen::Vector2d footprint = footprintExtents(f);
   size[0] = 10 * box.sizes().z();
   size[1] = 10 * footprint.x();
   size[2] = 10 * footprint.y();
   widthProfile(cloud, box, p.profile_slices, size + 3);
+  if (p.top_openness) topOpenness(cloud, f, box, size + 3 + p.profile_slices);
   return out;
 }
 

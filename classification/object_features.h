@@ -2,9 +2,10 @@
 // The feature vector of one object's points (Rusu et al., section V): the histogram of the
 // point-pair features over sampled pairs (each feature binned, the bins combined into one index,
 // normalised to sum 1), followed by the paper's second histogram over curvature (and hue, when the
-// points have colour) and the object's upright size (height and footprint, which tell a plate
-// from a bowl of the same shape). Normals are estimated here the same way for every cloud, mesh
-// samples and real scans alike, and turned away from the object's centroid.
+// points have colour), the object's upright size (height and footprint, which tell a plate from
+// a bowl of the same shape), its width profile and whether it is open at the top. Every cloud, mesh samples and real scans alike, goes through the
+// same preprocessing here: statistical outlier removal and RMLS resampling where enabled, then
+// normals turned away from the object's centroid.
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct FeatureParams {
   double normal_radius = 0.01;  // metres: neighbourhood of the normals and curvature
   int max_points = 4000;        // larger objects are thinned evenly first
   int profile_slices = 6;       // height bands of the width profile
+  bool top_openness = true;     // how much of the middle lies at the top (a lid) or below it (an open vessel)
+  double outlier_stddev = 0;    // statistical outlier removal (20 neighbours, mu + d sigma) first; 0: off
+  double resample_step = 0;     // metres: RMLS resampling at this step after that; 0: off
   std::uint64_t seed = 1;
 
   std::size_t size() const;     // length of the feature vector
@@ -33,6 +37,10 @@ struct FeatureParams {
 nlohmann::json toJson(const FeatureParams& params);
 // InputError naming `source` when fields are missing or out of range.
 FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& source);
+
+// An object's points RMLS-resampled at `step` (neighbourhoods of 3 steps: RMLS's own radius from
+// 30 neighbours would span most of a small object); the points as they are when too few remain.
+Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed);
 
 // `points`: one object standing upright (z up), in metres; fewer than 10 points give zeros.
 std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& params);

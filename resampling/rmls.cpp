@@ -246,7 +246,9 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   Settings s;
   s.step = p.step / norm.scale;
   s.h = h_unit;
-  s.radius = p.radius > 0 ? p.radius / norm.scale : std::max(3 * s.h, 1.5 * s.step);
+  s.radius = p.radius > 0            ? p.radius / norm.scale
+             : p.radius_in_steps > 0 ? p.radius_in_steps * s.step
+                                     : std::max(3 * s.h, 1.5 * s.step);
   s.bandwidth = p.bandwidth_in_radii * s.radius;
   s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
   s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));

@@ -32,7 +32,8 @@ namespace kitchenmap {
 
 struct RmlsParams {
   double step = 0.005;              // metres: output grid step (smaller than the spacing upsamples)
-  double radius = 0.0;              // metres: neighbourhood of a guess; 0: 3 h, at least 1.5 steps
+  double radius = 0.0;              // metres: neighbourhood of a guess; 0: radius_in_steps, or 3 h (at least 1.5 steps)
+  double radius_in_steps = 0.0;     // with radius 0: this many steps (small objects, where 3 h spans most of the object); 0: 3 h
   int polynomial_order = 2;         // 0 (plane), 1 or 2; lowered where too few inliers
   bool fill_holes = true;
   int max_hole_steps = 5;           // widest hole (in steps) that filling is meant to close

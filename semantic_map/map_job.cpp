@@ -16,6 +16,7 @@
 #include "semantic_map/map_document.h"
 #include "semantic_map/map_reader.h"
 #include "semantic_map/plan.h"
+#include "resampling/rmls.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap {
@@ -72,6 +73,20 @@ nlohmann::json scansJson(const MergeResult& merged) {
     scans.push_back({{"file", s.entry.file}, {"pose", poseToJson(s.pose)}, {"status", statusName(s.status)},
                      {"fitness", s.fitness}, {"rmse", s.rmse}, {"state", s.entry.state == FrontState::Open ? "open" : "closed"}});
   return scans;
+}
+
+CloudData resampled(const CloudData& cloud, double step, const MapParams& params) {
+  RmlsParams rmls;
+  rmls.step = step;
+  rmls.seed = static_cast<unsigned>(params.seed);
+  rmls.threads = params.threads;
+  return resampleRmls(cloud, rmls).cloud;
+}
+
+// The fused models smoothed and evened out by RMLS, where configured.
+void resampleModels(MergeResult& merged, const MapParams& params) {
+  merged.model = resampled(merged.model, params.model_resample_step, params);
+  if (merged.open_model) merged.open_model = resampled(*merged.open_model, params.model_resample_step, params);
 }
 
 Cloud pointsOf(const Cloud& model, const ObjectCandidate& object) {
@@ -141,13 +156,18 @@ sim::TriangleMesh planarMesh(const nlohmann::json& f) {
   return m;
 }
 
-void writeMeshes(const std::string& dir, const MapResult& r) {
+// An object's surface: its points RMLS-resampled (where configured), then CGAL's advancing front.
+sim::TriangleMesh objectMesh(const Cloud& points, const MapParams& params) {
+  return reconstructSurface(params.object_resample_step > 0 ? resampleObjectPoints(points, params.object_resample_step, params.seed) : points);
+}
+
+void writeMeshes(const std::string& dir, const MapResult& r, const MapParams& params) {
   ensureDirectory(dir);
   for (const auto& f : r.map["furniture"])
     if (f.contains("mesh")) sim::writePlyMesh(dir + "/" + f["id"].get<std::string>() + ".ply", planarMesh(f));
   for (std::size_t k = 0; k < r.environment.objects.size(); ++k) {
     const Cloud points = pointsOf(r.merged.model.cloud, r.environment.objects[k]);
-    sim::writePlyMesh(dir + "/o" + std::to_string(k) + ".ply", reconstructSurface(points));
+    sim::writePlyMesh(dir + "/o" + std::to_string(k) + ".ply", objectMesh(points, params));
   }
 }
 
@@ -226,6 +246,7 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
     if (s.status != RegistrationStatus::Ok) r.left_out.push_back(s.entry.file + ": " + statusName(s.status));
   if (r.merged.model.size() == 0) throw InputError(session.directory, "no scan of state closed could be registered: nothing to map");
   levelIfNeeded(r, params);
+  if (params.model_resample_step > 0) timed(r, "RMLS resampling", [&] { resampleModels(r.merged, params); });
   EnvironmentParams environment = params.environment;
   environment.seed = params.seed;
   environment.threads = params.threads;
@@ -252,7 +273,7 @@ void writeMapOutputs(const std::string& out_dir, const MapResult& r, const MapPa
   writeFileAtomically(out.file("plan.svg"), [&](std::ostream& o) { o << planSvg(r.map); });
   writeFileAtomically(out.file("plan.png"), [&](std::ostream& o) { o << planPng(r.map); });
   writeFileAtomically(out.file("report.md"), [&](std::ostream& o) { o << reportOf(r); });
-  writeMeshes(out.file("meshes"), r);
+  writeMeshes(out.file("meshes"), r, params);
   out.commit();
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The end-to-end job (`kitchenmap map`): a recorded session registered into one model per front
-// state, the environment modelled on it (tables, fronts and how they open, objects on tables),
+// state (RMLS-resampled where configured), the environment modelled on it (tables, fronts and how they open, objects on tables),
 // the objects classified with a trained model, and the semantic map with its exports.
 #include <string>
 #include <utility>
@@ -18,7 +18,9 @@ namespace kitchenmap {
 struct MapParams {
   MergeParams merge;
   EnvironmentParams environment;
+  double model_resample_step = 0;     // metres: RMLS resampling of the fused models before environment modelling; 0: off
   std::string object_model;           // classifier model file; empty: objects stay "unknown"
+  double object_resample_step = 0.005;  // metres: an object's points are RMLS-resampled before meshing; 0: off
   double obstacle_resolution = 0.05;  // metres: the OctoMap's leaf size
   std::uint64_t seed = 1;
   int threads = 0;

@@ -45,7 +45,7 @@ add_executable(test_simulation simulation/test_simulation.cpp)
 target_link_libraries(test_simulation PRIVATE kitchenmap_test_support kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_simulation DISCOVERY_TIMEOUT 60)
 
-add_executable(test_classification classification/test_classification.cpp)
+add_executable(test_classification classification/test_classification.cpp classification/test_known_object.cpp)
 target_link_libraries(test_classification PRIVATE kitchenmap_test_support kitchenmap_classification GTest::gtest_main)
 gtest_discover_tests(test_classification DISCOVERY_TIMEOUT 60)
 

@@ -48,12 +48,24 @@ TEST(Cli, FilterWritesTheInliers) {
 TEST(Cli, ConfigFileAndPrintConfig) {
   test::ScratchDir d;
   test::writeText(d.file("c.toml"), "[filter]\nk = 7\nstddev = 2.5\n[normals]\nk = 9\n");
-  const Outcome o = run("filter --config " + d.file("c.toml") + " --print-config in.pcd out.pcd");
+  Outcome o = run("filter --config " + d.file("c.toml") + " --print-config in.pcd out.pcd");
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_NE(o.out.find("filter.k=7"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("filter.stddev=2.5"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("normals.k=9"), std::string::npos) << o.out;
+  const auto printed = nlohmann::json::parse(o.out);
+  EXPECT_EQ(printed["filter"]["k"], 7) << o.out;
+  EXPECT_EQ(printed["filter"]["stddev"], 2.5) << o.out;
+  EXPECT_FALSE(printed.contains("normals")) << "only the chosen command's options: " << o.out;
+  // The printed JSON is itself a config file; the command line overrides it.
+  test::writeText(d.file("c.json"), o.out);
+  o = run("filter --config " + d.file("c.json") + " --stddev 3 --print-config in.pcd out.pcd");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["filter"]["k"], 7) << o.out;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["filter"]["stddev"], 3.0) << o.out;
   EXPECT_EQ(run("filter --config /no/such/config.toml a.pcd b.pcd").exit_code, 2);
+  test::writeText(d.file("bad.json"), "{\"filter\": {\"k\": 7,,}}");
+  o = run("filter --config " + d.file("bad.json") + " a.pcd b.pcd");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("bad.json"), std::string::npos) << o.err;
 }
 
 TEST(Cli, MissingInputIsExitTwoWithOneLine) {
@@ -225,11 +237,29 @@ TEST(Cli, MakeMeshesTrainAndClassify) {
   EXPECT_FALSE(std::filesystem::exists(d.file("bad.json")));
 }
 
+TEST(Cli, SameObjectSaysNoForAnotherObjectAndNamesABadMesh) {
+  // The bunny is not the mug: a verdict, not an error.
+  Outcome o = run("same-object --quiet --json --views 4 " + test::sharedData("meshes/mug/mujoco_mug_cm.obj") + " " +
+                  test::sharedData("pcl-oracles/bun0.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto verdict = nlohmann::json::parse(o.out);
+  EXPECT_FALSE(verdict["same_object"].get<bool>());
+  EXPECT_GT(verdict["score"].get<double>(), verdict["threshold"].get<double>());
+  EXPECT_EQ(verdict["observation_to_mesh"].size(), 4u);
+  test::ScratchDir d;
+  o = run("same-object " + d.file("missing.obj") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("missing.obj"), std::string::npos) << o.err;
+}
+
 bool toolAccepts(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
 
 TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   test::ScratchDir d;
-  const Outcome o = run("map --quiet --json -o " + d.file("maps/demo"));  // OUT and its parent are created
+  // One option from a JSON config file: OUT and its parent are created.
+  test::writeText(d.file("map.json"), "{\"map\": {\"obstacle-resolution\": 0.1}}");
+  const Outcome o = run("map --quiet --json --config " + d.file("map.json") + " -o " + d.file("maps/demo"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto figures = nlohmann::json::parse(o.out);
   EXPECT_EQ(figures["scans"], 6);
@@ -239,7 +269,10 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   ASSERT_EQ(map["scans"].size(), 6u);
   EXPECT_EQ(map["scans"][0]["status"], "ok");
   EXPECT_EQ(map["obstacles"]["octomap"], "obstacles.bt");
-  EXPECT_FALSE(map["provenance"]["config"].empty());
+  // The effective configuration, config file and defaults alike, is in the provenance.
+  EXPECT_EQ(map["provenance"]["config"]["obstacle-resolution"], 0.1);
+  EXPECT_EQ(map["provenance"]["config"]["model-voxel"], 0.005);
+  EXPECT_EQ(map["obstacles"]["resolution"], 0.1);
   for (const auto& object : map["objects"]) {
     EXPECT_NE(object["class"], "unknown");  // classified with data/object_model.json
     EXPECT_EQ(object["ranking"].size(), 6u);
@@ -250,8 +283,11 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
   for (const char* file : {"poses.json", "obstacles.bt", "kitchen.urdf", "plan.svg", "plan.png", "report.md"})
     EXPECT_TRUE(std::filesystem::exists(d.file(std::string("maps/demo/") + file))) << file;
   EXPECT_EQ(test::readText(d.file("maps/demo/plan.png")).substr(1, 3), "PNG");
-  for (const auto& part : map["furniture"])
-    if (part.contains("mesh")) EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + part["mesh"].get<std::string>())));
+  for (const auto& part : map["furniture"]) {
+    if (part.contains("mesh")) {
+      EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + part["mesh"].get<std::string>())));
+    }
+  }
   for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + object["mesh"].get<std::string>())));
   // The planners' own tools read the exports (Debian's liburdfdom-tools and octomap-tools).
   EXPECT_TRUE(toolAccepts("check_urdf " + d.file("maps/demo/kitchen.urdf")));

@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/errors.h"
+#include "simulation/mesh.h"
 #include "tests/support/test_support.h"
 
 namespace kitchenmap {
@@ -58,6 +59,65 @@ TEST(ObjectFeatures, AreTheSameForTheObjectTurnedAndMoved) {
   double difference = 0, total = 0;
   for (std::size_t k = 0; k < a.size(); ++k) difference += std::abs(a[k] - b[k]), total += std::abs(a[k]);
   EXPECT_LT(difference / total, 0.02);
+}
+
+double l1(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += std::abs(a[i] - b[i]);
+  return d;
+}
+
+TEST(ObjectFeatures, PreprocessingBringsADisturbedViewBackTowardsTheCleanOne) {
+  Random random(21, 0);
+  const sim::TriangleMesh bowl = makeKitchenware("bowl", random);
+  ViewParams view;
+  const Cloud clean = partialView(bowl, view, random);
+  // Sparse outliers around the object: outlier removal takes them out before the histograms.
+  Cloud sparse = clean;
+  for (int k = 0; k < int(clean.size() / 20); ++k) {
+    Point p = clean[random.next() % clean.size()];
+    p.getVector3fMap() += Eigen::Vector3f(float(random.gaussian()), float(random.gaussian()), float(random.gaussian())) * 0.03f;
+    sparse.push_back(p);
+  }
+  FeatureParams plain, filtered;
+  filtered.outlier_stddev = 1.0;
+  EXPECT_LT(l1(objectFeatures(sparse, filtered), objectFeatures(clean, filtered)),
+            0.7 * l1(objectFeatures(sparse, plain), objectFeatures(clean, plain)));
+  // Range noise of 3 mm: RMLS smooths it out of the normals and curvatures.
+  view.noise = 0.003;
+  Random same_view(21, 1);
+  Random same_view_again(21, 1);
+  const Cloud noisy = partialView(bowl, view, same_view);
+  view.noise = 0;
+  const Cloud exact = partialView(bowl, view, same_view_again);
+  FeatureParams resampled;
+  resampled.resample_step = 0.004;
+  EXPECT_LT(l1(objectFeatures(noisy, resampled), objectFeatures(exact, resampled)),
+            0.8 * l1(objectFeatures(noisy, plain), objectFeatures(exact, plain)));
+  // The model file keeps the preprocessing.
+  const FeatureParams back = featureParamsFromJson(toJson(resampled), "test");
+  EXPECT_EQ(back.resample_step, 0.004);
+  EXPECT_EQ(back.outlier_stddev, 0.0);
+}
+
+TEST(ObjectFeatures, TellALiddedCanFromAnOpenMugSeenFromAbove) {
+  Random random(3, 0);
+  ViewParams above;
+  above.min_elevation_deg = 40;
+  above.max_elevation_deg = 60;
+  const FeatureParams p;
+  // The last three entries: the share of points over the footprint's middle, the share of those
+  // at the top, and their mean depth below it (relative to the height).
+  const auto top = [&](const sim::TriangleMesh& mesh) {
+    const std::vector<double> f = objectFeatures(partialView(mesh, above, random), p);
+    return std::vector<double>(f.end() - 3, f.end());
+  };
+  const std::vector<double> can = top(sim::makeCylinder(0.035, 0.10));
+  const std::vector<double> mug = top(makeKitchenware("mug", random));
+  EXPECT_GT(can[1], 0.9);
+  EXPECT_LT(can[2], 0.1);
+  EXPECT_LT(mug[1], 0.5);
+  EXPECT_GT(mug[2], 0.2);
 }
 
 TEST(MeshFiles, EveryFormatGivesTheSameTriangles) {

@@ -1,0 +1,20 @@
+#include "apps/environment_options.h"
+
+namespace kitchenmap::app {
+
+void addEnvironmentOptions(CLI::App& sub, EnvironmentParams& e) {
+  const std::string g = "Environment modelling";
+  sub.add_option("--min-table-height", e.support.min_table_height, "Tables: lowest top above the ground (m)")->capture_default_str()->group(g);
+  sub.add_option("--max-table-height", e.support.max_table_height, "Tables: highest top above the ground (m)")->capture_default_str()->group(g);
+  sub.add_option("--max-shelf-spacing", e.support.max_shelf_spacing, "A horizontal piece with another this close above it is a shelf (m)")->capture_default_str()->group(g);
+  sub.add_option("--min-area", e.support.planes.min_area, "Smallest horizontal surface kept (square metres)")->capture_default_str()->group(g);
+  sub.add_option("--plane-distance", e.support.planes.inlier_distance, "WRANSAC band of a plane (m)")->capture_default_str()->group(g);
+  sub.add_option("--min-front-width", e.fronts.min_width, "Narrowest front (m)")->capture_default_str()->group(g);
+  sub.add_option("--max-front-width", e.fronts.max_width, "Widest front (m)")->capture_default_str()->group(g);
+  sub.add_option("--min-front-height", e.fronts.min_height, "Lowest front, e.g. a drawer (m)")->capture_default_str()->group(g);
+  sub.add_option("--max-front-height", e.fronts.max_height, "Tallest front (m)")->capture_default_str()->group(g);
+  sub.add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str()->group(g);
+  sub.add_option("--max-object-height", e.objects.max_height, "Highest object point above its table (m)")->capture_default_str()->group(g);
+}
+
+}  // namespace kitchenmap::app
