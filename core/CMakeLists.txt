@@ -20,6 +20,7 @@ add_library(kitchenmap_core
   pcd_io.cpp
   ply_format.cpp
   ply_io.cpp
+  polygon.cpp
   pose_json.cpp
   progress.cpp
   session.cpp

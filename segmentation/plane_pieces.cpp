@@ -6,6 +6,7 @@
 
 #include "core/random.h"
 #include "core/weighted_ransac.h"
+#include "segmentation/concave_outline.h"
 
 namespace kitchenmap {
 namespace {
@@ -156,6 +157,7 @@ std::vector<PlanePiece> findPlanePieces(const Cloud& cloud, const PlanePiecePara
       std::vector<Eigen::Vector3d> members;
       for (std::uint32_t i : pieces[k]) members.push_back(position(cloud, i));
       s.outline = outlineOnPlane(members, fit.plane.head<3>(), fit.plane[3]);
+      s.boundary = concaveOutlineOnPlane(members, fit.plane.head<3>(), fit.plane[3], 2 * p.cell, p.cell / 2);
       s.points = pointsOnPiece(cloud, s, fit.band);
       pieces_found.push_back(std::move(s));
     }
@@ -192,6 +194,17 @@ std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& 
   hull.resize(k > 1 ? k - 1 : k);
   std::vector<Eigen::Vector3d> outline;
   for (const auto& h : hull) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
+  return outline;
+}
+
+std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
+                                                   double offset, double alpha_radius, double tolerance) {
+  const PlaneBasis basis(up);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(points.size());
+  for (const auto& p : points) q.push_back(basis.project(p));
+  std::vector<Eigen::Vector3d> outline;
+  for (const auto& h : concaveOutline(q, alpha_radius, tolerance)) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
   return outline;
 }
 

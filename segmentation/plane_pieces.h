@@ -30,6 +30,7 @@ struct PlanePiece {
   double band = 0;                        // metres: the plane's band, adapted to its noise
   std::vector<std::uint32_t> points;      // every point within the band inside the outline, ascending
   std::vector<Eigen::Vector3d> outline;   // convex, counter-clockwise seen from along the normal
+  std::vector<Eigen::Vector3d> boundary;  // concave (alpha shape of radius 2 cells), counter-clockwise; empty where that fails
 };
 
 // Needs normals. Every piece of at least min_area, by falling area.
@@ -39,6 +40,11 @@ std::vector<PlanePiece> findPlanePieces(const Cloud& cloud, const PlanePiecePara
 // `offset` (n.p + offset = 0), counter-clockwise seen from along the normal.
 std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal,
                                             double offset);
+
+// The concave outline of the same (concave_outline.h): bays wider than about 2 alpha_radius show,
+// simplified to within `tolerance`; empty when the points span no area.
+std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal,
+                                                   double offset, double alpha_radius, double tolerance);
 
 // Whether `p` projected along `normal` falls inside the convex outline.
 bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& normal, const Eigen::Vector3d& p);

@@ -39,6 +39,7 @@ std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const Suppo
     s.area = piece.area;
     s.points = std::move(piece.points);
     s.polygon = std::move(piece.outline);
+    s.boundary = std::move(piece.boundary);
     surfaces.push_back(std::move(s));
   }
   return surfaces;

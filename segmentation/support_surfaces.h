@@ -27,7 +27,8 @@ struct SupportSurface {
   double height = 0;                   // above the ground (or the plane's own offset when no ground)
   double area = 0;                     // square metres covered
   std::vector<std::uint32_t> points;   // indices into the cloud
-  std::vector<Eigen::Vector3d> polygon;  // outline, counter-clockwise seen from above
+  std::vector<Eigen::Vector3d> polygon;  // convex outline, counter-clockwise seen from above (what stands inside)
+  std::vector<Eigen::Vector3d> boundary; // concave outline, counter-clockwise (the top's shape); may be empty
   std::string kind = "table";          // tables: "table" (free-standing) or "counter" (on cabinets)
 };
 

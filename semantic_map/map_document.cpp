@@ -20,7 +20,8 @@ nlohmann::json boxJson(const Eigen::AlignedBox3d& b) { return {{"min", vectorToJ
 
 nlohmann::json surfaceJson(const SupportSurface& s, const std::string& id, bool shelf) {
   nlohmann::json polygon = nlohmann::json::array();
-  for (const auto& p : s.polygon) polygon.push_back(vectorToJson(p));
+  // The top's concave hull where there is one, as the paper describes it.
+  for (const auto& p : s.boundary.size() >= 3 ? s.boundary : s.polygon) polygon.push_back(vectorToJson(p));
   nlohmann::json j = {{"id", id}, {"class", shelf ? "shelf" : "table"}, {"height", s.height},
                       {"polygon", polygon}, {"plane", planeJson(s.plane)}, {"area", s.area}};
   if (!shelf) j["kind"] = s.kind;

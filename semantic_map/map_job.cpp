@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "classification/object_mesh.h"
 #include "core/pose_json.h"
+#include "semantic_map/detail/polygon_mesh.h"
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
 #include "semantic_map/map_reader.h"
@@ -146,14 +147,11 @@ PointLabels labelPoints(const MapResult& r) {
   return l;
 }
 
-// A planar part's mesh: a front's rectangle, or a table's or shelf's convex outline as a fan.
+// A planar part's mesh: a front's rectangle, or a table's or shelf's outline, triangulated.
 sim::TriangleMesh planarMesh(const nlohmann::json& f) {
-  sim::TriangleMesh m;
-  const nlohmann::json& outline = f.contains("front") ? f["front"]["corners"] : f["polygon"];
-  for (const auto& p : outline) m.vertices.push_back(vectorFromJson(p));
-  for (int k = 2; k < int(m.vertices.size()); ++k) m.faces.push_back({0, k - 1, k});
-  m.face_part.assign(m.faces.size(), 0);
-  return m;
+  std::vector<Eigen::Vector3d> outline;
+  for (const auto& p : f.contains("front") ? f["front"]["corners"] : f["polygon"]) outline.push_back(vectorFromJson(p));
+  return triangulatePolygon(outline);
 }
 
 // An object's surface: its points RMLS-resampled (where configured), then CGAL's advancing front.

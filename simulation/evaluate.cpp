@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "core/errors.h"
+#include "core/polygon.h"
 #include "core/pose_json.h"
 
 namespace kitchenmap::sim {
@@ -120,10 +121,19 @@ Eigen::Isometry3d alignByFronts(const std::vector<FrontRecord>& truth, const std
 
 double share(std::size_t part, std::size_t whole) { return whole ? double(part) / double(whole) : 0.0; }
 
+// The centroid of a horizontal polygon's area (a concave outline has many vertices along its
+// bays, which would pull a mean of the vertices), at its vertices' mean height.
 Eigen::Vector3d polygonCentroid(const nlohmann::json& polygon) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : polygon) c += vectorFromJson(p);
-  return polygon.empty() ? c : c / double(polygon.size());
+  std::vector<Eigen::Vector2d> xy;
+  double z = 0;
+  for (const auto& p : polygon) {
+    const Eigen::Vector3d v = vectorFromJson(p);
+    xy.emplace_back(v.x(), v.y());
+    z += v.z();
+  }
+  if (xy.empty()) return Eigen::Vector3d::Zero();
+  const Eigen::Vector2d c = areaCentroid(xy);
+  return {c.x(), c.y(), z / double(xy.size())};
 }
 
 // The true surfaces against the map's furniture of class `cls`: each matched by the nearest map

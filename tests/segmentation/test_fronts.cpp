@@ -65,13 +65,20 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
   EXPECT_EQ(scores["opened_articulation_accuracy"].get<double>(), 1.0) << scores.dump();
   EXPECT_LT(scores["table_height_error"].get<double>(), 0.01) << scores.dump();
   // The carcasses stand 58 cm deep plus the 19 mm fronts against the back wall.
-  for (const DetectedFront& f : m.fronts)
-    if (f.depth && f.corners[0].z() < 1.0) EXPECT_NEAR(*f.depth, 0.599, 0.02);
+  for (const DetectedFront& f : m.fronts) {
+    if (f.depth && f.corners[0].z() < 1.0) {
+      EXPECT_NEAR(*f.depth, 0.599, 0.02);
+    }
+  }
   // The opened doors turned by about the simulator's 70 degrees, the drawers came out about 30 cm.
   for (const Articulation& a : m.articulations) {
     if (!a.observed) continue;
-    if (a.type == "revolute") EXPECT_NEAR(a.opening, 70 * M_PI / 180, 10 * M_PI / 180);
-    if (a.type == "prismatic") EXPECT_NEAR(a.opening, 0.30, 0.04);
+    if (a.type == "revolute") {
+      EXPECT_NEAR(a.opening, 70 * M_PI / 180, 10 * M_PI / 180);
+    }
+    if (a.type == "prismatic") {
+      EXPECT_NEAR(a.opening, 0.30, 0.04);
+    }
   }
 }
 
