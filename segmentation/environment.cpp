@@ -1,7 +1,5 @@
 #include "segmentation/environment.h"
 
-#include <algorithm>
-
 namespace kitchenmap {
 namespace {
 
@@ -33,25 +31,6 @@ void markCounters(std::vector<SupportSurface>& tables, const std::vector<Detecte
   }
 }
 
-// Fronts hang in carcasses and stand on the floor; a "front" whose lower edge rests on a table or
-// counter top is the side of an object standing there (a cereal box, a bread bin).
-std::vector<DetectedFront> withoutFrontsOnTables(std::vector<DetectedFront> fronts, const std::vector<SupportSurface>& tables,
-                                                 const Eigen::Vector3d& up) {
-  constexpr double kBelow = 0.02, kAbove = 0.05;  // metres from the top to the front's lower edge
-  constexpr double kInto = 0.03;                 // metres behind the face, inside the object
-  const auto restsOnATable = [&](const DetectedFront& f) {
-    const Eigen::Vector3d bottom = (f.corners[0] + f.corners[1]) / 2;
-    for (const SupportSurface& t : tables) {
-      const double rise = up.dot(bottom) + t.plane[3];
-      if (rise >= -kBelow && rise <= kAbove && (insideOutline(t.polygon, up, bottom) || insideOutline(t.polygon, up, bottom - kInto * f.normal)))
-        return true;
-    }
-    return false;
-  };
-  fronts.erase(std::remove_if(fronts.begin(), fronts.end(), restsOnATable), fronts.end());
-  return fronts;
-}
-
 }  // namespace
 
 EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& params, const Cloud* open) {
@@ -72,7 +51,7 @@ EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& p
     FrontParams fronts = params.fronts;
     fronts.up = m.up;
     fronts.seed = fronts.lines.seed = fronts.gap_lines.seed = params.seed;
-    m.fronts = withoutFrontsOnTables(findFronts(cloud, fronts), m.tables, m.up);
+    m.fronts = findFronts(cloud, fronts);
     m.articulations = articulationsOf(cloud, m.fronts, open, params.articulation);
     markCounters(m.tables, m.fronts, m.up);
   }
