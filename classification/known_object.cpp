@@ -41,20 +41,32 @@ Eigen::Matrix4d yawStart(const Cloud& observation, const Cloud& model, double ya
   return t.matrix();
 }
 
+// The model prepared once for registering observations onto it.
+struct ModelTarget {
+  RegistrationParams params;
+  double voxel = 0;
+  PreparedCloudPtr prepared;
+};
+
+ModelTarget targetOf(const Cloud& model, const KnownObjectParams& p) {
+  ModelTarget t;
+  t.params.seed = p.seed;
+  t.params.threads = 1;
+  const CloudData data = fromCloud(model);
+  t.voxel = chooseVoxel(data, t.params);
+  // Normals turned outwards, towards a viewpoint far above the object.
+  t.prepared = prepareCloud(data, t.voxel, t.params, centroidOf(model).cast<float>() + Eigen::Vector3f(0, 0, 10));
+  return t;
+}
+
 // The best of the registrations from the yaw starts: the largest fitness, then the smallest rmse.
-Eigen::Matrix4d registerToModel(const Cloud& observation, const Cloud& model, const KnownObjectParams& p) {
-  RegistrationParams reg;
-  reg.seed = p.seed;
-  reg.threads = 1;
-  const CloudData target = fromCloud(model), source = fromCloud(observation);
-  const double voxel = chooseVoxel(target, reg);
-  const PreparedCloudPtr prepared_model = prepareCloud(target, voxel, reg, centroidOf(model).cast<float>() + Eigen::Vector3f(0, 0, 10));
-  const PreparedCloudPtr prepared_observation = prepareCloud(source, voxel, reg);
+Eigen::Matrix4d registerToModel(const Cloud& observation, const Cloud& model, const ModelTarget& target, const KnownObjectParams& p) {
+  const PreparedCloudPtr prepared_observation = prepareCloud(fromCloud(observation), target.voxel, target.params);
   RegistrationResult best;
   best.fitness = -1;
   for (int k = 0; k < std::max(1, p.yaw_starts); ++k) {
     const double yaw = 2 * M_PI * k / std::max(1, p.yaw_starts);
-    const RegistrationResult r = registerPrepared(*prepared_observation, *prepared_model, reg, yawStart(observation, model, yaw));
+    const RegistrationResult r = registerPrepared(*prepared_observation, *target.prepared, target.params, yawStart(observation, model, yaw));
     if (r.status == RegistrationStatus::Failed) continue;
     if (r.fitness > best.fitness + 1e-9 || (std::abs(r.fitness - best.fitness) <= 1e-9 && r.rmse < best.rmse)) best = r;
   }
@@ -125,12 +137,13 @@ KnownObject learnKnownObject(const sim::TriangleMesh& mesh, const KnownObjectPar
   normals.threads = 1;
   estimateNormals(object.model, normals);
   const KnnIndex index(object.model, 1);
+  const ModelTarget target = targetOf(object.model, params);
   std::vector<Residuals> views;
   for (int v = 0; v < params.training_views; ++v) {
     Random view_random(params.seed, std::uint64_t(v) + 1);
     const Cloud view = displaced(partialView(mesh, params.view, view_random), view_random);
     if (view.size() < 10) continue;
-    views.push_back(residualsOf(view, registerToModel(view, object.model, params), index, params.match_distance));
+    views.push_back(residualsOf(view, registerToModel(view, object.model, target, params), index, params.match_distance));
   }
   fitResidualStatistics(views, object);
   std::vector<double> scores;
@@ -148,7 +161,7 @@ KnownObject learnKnownObject(const sim::TriangleMesh& mesh, const KnownObjectPar
 ObservationTest testObservation(const KnownObject& object, const Cloud& observation, const KnownObjectParams& params) {
   if (observation.size() < 10) throw InputError("observation", "fewer than 10 points: nothing to compare");
   ObservationTest t;
-  t.observation_to_model = registerToModel(observation, object.model, params);
+  t.observation_to_model = registerToModel(observation, object.model, targetOf(object.model, params), params);
   const KnnIndex index(object.model, 1);
   const Residuals r = residualsOf(observation, t.observation_to_model, index, params.match_distance);
   t.score = scoreOf(r, object, params.distance_cap);

@@ -33,12 +33,8 @@ Cloud thinned(const Cloud& points, int max_points) {
 Cloud preprocessed(const Cloud& points, const FeatureParams& p) {
   Cloud cloud = points;
   if (p.outlier_stddev > 0 && cloud.size() > 21) {
-    OutlierRemovalParams outliers{20, p.outlier_stddev, 1};
-    const std::vector<bool> keep = findStatisticalOutliers(cloud, outliers).inlier;
-    Cloud kept;
-    for (std::size_t i = 0; i < cloud.size(); ++i)
-      if (keep[i]) kept.push_back(cloud[i]);
-    cloud = std::move(kept);
+    const OutlierRemovalParams outliers{20, p.outlier_stddev, 1};
+    cloud = selectPoints(fromCloud(cloud), findStatisticalOutliers(cloud, outliers).inlier).cloud;
   }
   if (p.resample_step > 0) cloud = resampleObjectPoints(cloud, p.resample_step, p.seed);
   return cloud;
