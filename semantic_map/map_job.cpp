@@ -7,17 +7,18 @@
 #include <Eigen/Geometry>
 #include <unistd.h>
 
+#include "classification/object_features.h"
+#include "classification/object_mesh.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/errors.h"
-#include "classification/object_mesh.h"
 #include "core/pose_json.h"
+#include "resampling/rmls.h"
 #include "semantic_map/detail/polygon_mesh.h"
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
 #include "semantic_map/map_reader.h"
 #include "semantic_map/plan.h"
-#include "resampling/rmls.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap {
