@@ -2,10 +2,13 @@
 // and the scores of `kitchenmap evaluate`.
 //
 //   build/bench/bench_map [--scans 4,8,16,32] [--columns 448] [--rows 336] [--hide-poses 0|1] [--threads 2]
+//                         [--mesh-dir DIR] [--seed N]
 //
 // Each session: the procedural kitchen of seed 1 seen by the RGB-D camera (448 x 336, about 150k
 // points a scan) from N poses along the row. Each size runs in a child process so that its peak
 // memory (maximum resident set) is its own; the default classifier of data/ labels the objects.
+// --mesh-dir: DIR/<class>/ meshes stand in for half of the simulator's objects (plain closed
+// cylinders and boxes otherwise); --seed: another kitchen.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -25,8 +28,20 @@ namespace {
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
-void runOne(int views, int columns, int rows, bool hide_poses, int threads, const std::string& dir) {
+struct Options {
+  std::vector<int> sizes = {4, 8, 16, 32};
+  int columns = 448, rows = 336, threads = 2;
+  bool hide_poses = false;
+  std::string mesh_dir;
+  unsigned seed = 1;
+};
+
+void runOne(int views, const Options& o, const std::string& dir) {
+  const int columns = o.columns, rows = o.rows, threads = o.threads;
+  const bool hide_poses = o.hide_poses;
   sim::SimulationParams sim;
+  sim.kitchen.mesh_dir = o.mesh_dir;
+  sim.kitchen.seed = sim.seed = o.seed;
   sim.sensor.columns = columns;
   sim.sensor.rows = rows;
   sim.views = views;
@@ -57,28 +72,28 @@ void runOne(int views, int columns, int rows, bool hide_poses, int threads, cons
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<int> sizes = {4, 8, 16, 32};
-  int columns = 448, rows = 336, threads = 2;
-  bool hide_poses = false;
+  Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--columns")) columns = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--rows")) rows = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--hide-poses")) hide_poses = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--columns")) o.columns = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--rows")) o.rows = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) o.threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--hide-poses")) o.hide_poses = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--mesh-dir")) o.mesh_dir = argv[i + 1];
+    if (!std::strcmp(argv[i], "--seed")) o.seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--scans")) {
-      sizes.clear();
+      o.sizes.clear();
       std::istringstream list(argv[i + 1]);
-      for (std::string item; std::getline(list, item, ',');) sizes.push_back(std::atoi(item.c_str()));
+      for (std::string item; std::getline(list, item, ',');) o.sizes.push_back(std::atoi(item.c_str()));
     }
   }
-  std::printf("kitchenmap map on simulated sessions (%dx%d camera, poses %s), %d threads\n", columns, rows,
-              hide_poses ? "hidden" : "known", threads);
+  std::printf("kitchenmap map on simulated sessions (%dx%d camera, poses %s, kitchen seed %u%s%s), %d threads\n", o.columns, o.rows,
+              o.hide_poses ? "hidden" : "known", o.seed, o.mesh_dir.empty() ? "" : ", objects also from ", o.mesh_dir.c_str(), o.threads);
   std::fflush(stdout);
-  for (int views : sizes) {
+  for (int views : o.sizes) {
     const std::string dir = (fs::temp_directory_path() / ("kitchenmap_bench_map_" + std::to_string(views))).string();
     const pid_t child = fork();
     if (child == 0) {
-      runOne(views, columns, rows, hide_poses, threads, dir);
+      runOne(views, o, dir);
       _exit(0);
     }
     int status = 0;
