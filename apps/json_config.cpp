@@ -9,8 +9,15 @@
 namespace kitchenmap::app {
 namespace {
 
-// A config value as CLI11 hands it over (text) turned into JSON's own type where it is one.
+// A config value as CLI11 hands it over (text) turned into JSON's own type where it is one; a
+// vector's default comes as one "[a,b,c]".
 nlohmann::json typed(const std::string& text) {
+  if (text.size() >= 2 && text.front() == '[' && text.back() == ']') {
+    nlohmann::json list = nlohmann::json::array();
+    std::istringstream items(text.substr(1, text.size() - 2));
+    for (std::string item; std::getline(items, item, ',');) list.push_back(typed(item));
+    return list;
+  }
   if (text == "true") return true;
   if (text == "false") return false;
   char* end = nullptr;

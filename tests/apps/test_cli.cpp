@@ -61,6 +61,10 @@ TEST(Cli, ConfigFileAndPrintConfig) {
   EXPECT_EQ(nlohmann::json::parse(o.out)["filter"]["k"], 7) << o.out;
   EXPECT_EQ(nlohmann::json::parse(o.out)["filter"]["stddev"], 3.0) << o.out;
   EXPECT_EQ(run("filter --config /no/such/config.toml a.pcd b.pcd").exit_code, 2);
+  // A list option prints as a JSON list.
+  o = run("train --print-config meshes -o model.json");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["train"]["noise"], nlohmann::json::parse("[0, 0.001, 0.003]")) << o.out;
   test::writeText(d.file("bad.json"), "{\"filter\": {\"k\": 7,,}}");
   o = run("filter --config " + d.file("bad.json") + " a.pcd b.pcd");
   EXPECT_EQ(o.exit_code, 2);
