@@ -215,9 +215,11 @@ void addSameObjectCommand(CLI::App& app, Run& run) {
     const CloudData data = readCloud(o->cloud);
     if (data.size() < 10) throw InputError(o->cloud, "fewer than 10 points: nothing to compare");
     KnownObject known;
-    {
+    try {
       Progress progress("learn the known object", 1);
       known = learnKnownObject(mesh, o->known);
+    } catch (const InputError& e) {
+      throw InputError(o->mesh, e.what());  // name the file whose mesh could not be learnt
     }
     const ObservationTest t = testObservation(known, data.cloud, o->known);
     printFigures({{"same_object", t.same_object}, {"score", t.score}, {"threshold", t.threshold},
