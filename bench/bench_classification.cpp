@@ -29,6 +29,7 @@
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/normals.h"
+#include "segmentation/environment.h"
 #include "segmentation/support_surfaces.h"
 
 namespace {
@@ -99,36 +100,49 @@ void compareFeatureTimes(const std::vector<Cloud>& clouds, const FeatureParams& 
               double(points) / n, 1000 * ours / n, 1000 * pfh / n, 1000 * fpfh / n, ours / pfh, ours / fpfh);
 }
 
-// OSD scenes 0-24 hold only boxes and 33-44 only cylindrical objects: each ground-truth segment
-// (label >= 10) of those scenes, turned upright (the table's normal as z), classified by the
-// default model as box vs can/bottle.
+// OSD scenes 0-24 hold only boxes and 33-44 only cylindrical objects: each object of those scenes
+// turned upright (the table's normal as z) and classified by the default model as box vs
+// can/bottle. The objects are the ground-truth segments (label >= 10), then the ones our own
+// table-top segmentation finds (which merges touching objects).
 void classifyOsdSegments(const std::string& model_path) {
   const ObjectModel model = readObjectModel(model_path);
-  int right = 0, total = 0;
-  std::printf("OSD ground-truth segments classified by %s (box vs can/bottle):\n", model_path.c_str());
+  std::printf("OSD objects classified by %s (box vs can/bottle):\n", model_path.c_str());
+  int right[2] = {0, 0}, total[2] = {0, 0};
   for (const int scene : {0, 5, 17, 20, 33, 40}) {
-    const std::string file = KITCHENMAP_SHARED_DATA "/real/osd/learn" + std::to_string(scene) + ".pcd";
-    const CloudData data = readCloud(file);
+    CloudData data = readCloud(KITCHENMAP_SHARED_DATA "/real/osd/learn" + std::to_string(scene) + ".pcd");
     const Eigen::Vector3d up = dominantPlaneNormal(data.cloud, 1);
     const Eigen::Matrix3f to_upright = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix().cast<float>();
-    std::map<std::uint32_t, Cloud> segments;
+    std::map<std::uint32_t, std::vector<std::uint32_t>> segments;
     for (std::size_t i = 0; i < data.size(); ++i)
-      if (data.label[i] >= 10) {
-        Point p = data.cloud[i];
-        p.getVector3fMap() = to_upright * p.getVector3fMap();
-        segments[data.label[i]].push_back(p);
-      }
+      if (data.label[i] >= 10) segments[data.label[i]].push_back(std::uint32_t(i));
+    std::vector<std::vector<std::uint32_t>> sets[2];  // ground truth, ours
+    for (auto& [label, points] : segments) sets[0].push_back(std::move(points));
+    estimateNormals(data.cloud, NormalParams{});
+    EnvironmentParams tabletop;
+    tabletop.tabletop = true;
+    for (const ObjectCandidate& o : modelEnvironment(data.cloud, tabletop).objects) sets[1].push_back(o.points);
     const bool boxes = scene <= 24;
     std::printf("  learn%d (%s):", scene, boxes ? "boxes" : "cylinders");
-    for (const auto& [label, points] : segments) {
-      const std::string cls = classifyPoints(model, points).best();
-      const bool ok = boxes ? cls == "box" : (cls == "can" || cls == "bottle");
-      right += ok, ++total;
-      std::printf(" %s%s", cls.c_str(), ok ? "" : "(x)");
+    for (int source = 0; source < 2; ++source) {
+      std::printf(source == 0 ? " truth:" : "  ours:");
+      for (const auto& points : sets[source]) {
+        Cloud upright;
+        for (std::uint32_t i : points) {
+          Point p = data.cloud[i];
+          p.getVector3fMap() = to_upright * p.getVector3fMap();
+          upright.push_back(p);
+        }
+        const std::string cls = classifyPoints(model, upright).best();
+        const bool ok = boxes ? cls == "box" : (cls == "can" || cls == "bottle");
+        right[source] += ok, ++total[source];
+        std::printf(" %s%s", cls.c_str(), ok ? "" : "(x)");
+      }
     }
     std::printf("\n");
   }
-  std::printf("  accuracy %.3f (%d of %d segments)\n", total ? double(right) / total : 0.0, right, total);
+  std::printf("  ground-truth segments: accuracy %.3f (%d of %d); our segmentation's objects: %.3f (%d of %d)\n",
+              total[0] ? double(right[0]) / total[0] : 0.0, right[0], total[0], total[1] ? double(right[1]) / total[1] : 0.0,
+              right[1], total[1]);
 }
 
 // Each real mesh learnt as a known object; `views` new partial views of every mesh (1 mm noise,
