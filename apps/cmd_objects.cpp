@@ -28,10 +28,30 @@ struct MakeMeshesOptions {
   CommonOptions common;
 };
 
+// How mesh files are turned into upright metres: --up and --scale.
+struct MeshUnits {
+  std::string up = "auto";
+  double scale = 0;
+
+  void addOptions(CLI::App& sub, const std::string& whose) {
+    sub.add_option("--up", up, "Up axis of " + whose + ": auto, y or z")->capture_default_str();
+    sub.add_option("--scale", scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
+  }
+
+  sim::MeshNormalisation normalisation() const {
+    sim::MeshNormalisation n;
+    if (up == "y") n.up = sim::MeshNormalisation::Up::Y;
+    else if (up == "z") n.up = sim::MeshNormalisation::Up::Z;
+    else if (up != "auto") throw InputError("--up", "expected auto, y or z");
+    n.scale = scale;
+    return n;
+  }
+};
+
 struct TrainOptions {
   std::vector<std::string> dirs;
-  std::string out, classifier = "svm", up = "auto";
-  double scale = 0;
+  std::string out, classifier = "svm";
+  MeshUnits units;
   int folds = 5;
   bool json = false;
   SampleParams sampling;
@@ -40,21 +60,13 @@ struct TrainOptions {
 };
 
 struct SameObjectOptions {
-  std::string mesh, cloud, up = "auto";
-  double scale = 0;
+  std::string mesh, cloud;
+  MeshUnits units;
   bool json = false;
   KnownObjectParams known;
   CommonOptions common;
 };
 
-sim::MeshNormalisation normalisationFrom(const std::string& up, double scale) {
-  sim::MeshNormalisation n;
-  if (up == "y") n.up = sim::MeshNormalisation::Up::Y;
-  else if (up == "z") n.up = sim::MeshNormalisation::Up::Z;
-  else if (up != "auto") throw InputError("--up", "expected auto, y or z");
-  n.scale = scale;
-  return n;
-}
 
 struct ClassifyOptions {
   std::string model, cloud;
@@ -93,7 +105,7 @@ std::function<std::unique_ptr<Classifier>()> sameKind(const std::string& kind, c
 
 int train(TrainOptions& o) {
   o.sampling.seed = o.features.seed = o.common.seed;
-  o.sampling.normalisation = normalisationFrom(o.up, o.scale);
+  o.sampling.normalisation = o.units.normalisation();
   const std::vector<MeshFile> meshes = findTrainingMeshes(o.dirs);
   const LabelledSet set = trainingSet(meshes, o.sampling, o.features, o.common.threads);
   SvmParams svm;
@@ -161,8 +173,7 @@ void addTrainCommand(CLI::App& app, Run& run) {
   sub->add_option("--views", o->sampling.views, "Partial views per mesh and noise level")->capture_default_str();
   sub->add_option("--step", o->sampling.step, "Metres between sampled points")->capture_default_str();
   sub->add_option("--noise", o->sampling.noise, "Gaussian noise sigmas in metres, one sample set each")->capture_default_str();
-  sub->add_option("--up", o->up, "Up axis of the meshes: auto, y or z")->capture_default_str();
-  sub->add_option("--scale", o->scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
+  o->units.addOptions(*sub, "the meshes");
   sub->add_option("--folds", o->folds, "Cross-validation folds (over meshes for the confusion matrix)")->capture_default_str();
   sub->add_option("--pairs", o->features.pairs, "Point pairs per object histogram")->capture_default_str();
   sub->add_option("--outlier-stddev", o->features.outlier_stddev, "Statistical outlier removal of every sample and object first (d; 0: off)")->capture_default_str();
@@ -202,8 +213,7 @@ void addSameObjectCommand(CLI::App& app, Run& run) {
   CLI::App* sub = app.add_subcommand("same-object", "Tells whether an object's points (z up, metres) are the object of a mesh");
   sub->add_option("MESH", o->mesh, "The known object's mesh (.obj, .ply, .off, .stl)")->required();
   sub->add_option("CLOUD", o->cloud, "The observed object's points")->required();
-  sub->add_option("--up", o->up, "Up axis of the mesh: auto, y or z")->capture_default_str();
-  sub->add_option("--scale", o->scale, "Metres per mesh unit (0: guessed from the size)")->capture_default_str();
+  o->units.addOptions(*sub, "the mesh");
   sub->add_option("--views", o->known.training_views, "Views of the mesh that set the residual statistics")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--noise", o->known.view.noise, "Range noise of those views, metres")->capture_default_str();
   sub->add_option("--sigmas", o->known.threshold_sigmas, "Accept scores up to the views' mean + this many sd")->capture_default_str();
@@ -211,7 +221,7 @@ void addSameObjectCommand(CLI::App& app, Run& run) {
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     o->known.seed = o->common.seed;
-    const sim::TriangleMesh mesh = sim::readMeshStanding(o->mesh, normalisationFrom(o->up, o->scale));
+    const sim::TriangleMesh mesh = sim::readMeshStanding(o->mesh, o->units.normalisation());
     const CloudData data = readCloud(o->cloud);
     if (data.size() < 10) throw InputError(o->cloud, "fewer than 10 points: nothing to compare");
     KnownObject known;
