@@ -172,15 +172,9 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
 
-}  // namespace
-
-std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
-                                            double offset) {
-  const PlaneBasis basis(up);
-  std::vector<Eigen::Vector2d> q;
-  for (const auto& p : points) q.push_back(basis.project(p));
+// Andrew's monotone chain: counter-clockwise in (u, v), which is counter-clockwise from above.
+std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> q) {
   std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  // Andrew's monotone chain: counter-clockwise in (u, v), which is counter-clockwise from above.
   std::vector<Eigen::Vector2d> hull(2 * q.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {
@@ -192,20 +186,33 @@ std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& 
     hull[k++] = q[i];
   }
   hull.resize(k > 1 ? k - 1 : k);
-  std::vector<Eigen::Vector3d> outline;
-  for (const auto& h : hull) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
-  return outline;
+  return hull;
 }
 
-std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
-                                                   double offset, double alpha_radius, double tolerance) {
+// The points in the plane's (u, v), outlined there by `outline2d`, and the outline put back on
+// the plane n.p + offset = 0.
+template <typename Outline2d>
+std::vector<Eigen::Vector3d> outlineInPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up, double offset,
+                                            Outline2d outline2d) {
   const PlaneBasis basis(up);
   std::vector<Eigen::Vector2d> q;
   q.reserve(points.size());
   for (const auto& p : points) q.push_back(basis.project(p));
   std::vector<Eigen::Vector3d> outline;
-  for (const auto& h : concaveOutline(q, alpha_radius, tolerance)) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
+  for (const auto& h : outline2d(std::move(q))) outline.push_back(basis.u * h.x() + basis.v * h.y() - up * offset);
   return outline;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
+                                            double offset) {
+  return outlineInPlane(points, up, offset, convexHull);
+}
+
+std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
+                                                   double offset, double alpha_radius, double tolerance) {
+  return outlineInPlane(points, up, offset, [&](const std::vector<Eigen::Vector2d>& q) { return concaveOutline(q, alpha_radius, tolerance); });
 }
 
 bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up, const Eigen::Vector3d& p) {
