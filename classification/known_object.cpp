@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -39,38 +40,6 @@ Eigen::Matrix4d yawStart(const Cloud& observation, const Cloud& model, double ya
   Eigen::Affine3d t = Eigen::Translation3d(to.x(), to.y(), lowestZ(model)) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                       Eigen::Translation3d(-from.x(), -from.y(), -lowestZ(observation));
   return t.matrix();
-}
-
-// The model prepared once for registering observations onto it.
-struct ModelTarget {
-  RegistrationParams params;
-  double voxel = 0;
-  PreparedCloudPtr prepared;
-};
-
-ModelTarget targetOf(const Cloud& model, const KnownObjectParams& p) {
-  ModelTarget t;
-  t.params.seed = p.seed;
-  t.params.threads = 1;
-  const CloudData data = fromCloud(model);
-  t.voxel = chooseVoxel(data, t.params);
-  // Normals turned outwards, towards a viewpoint far above the object.
-  t.prepared = prepareCloud(data, t.voxel, t.params, centroidOf(model).cast<float>() + Eigen::Vector3f(0, 0, 10));
-  return t;
-}
-
-// The best of the registrations from the yaw starts: the largest fitness, then the smallest rmse.
-Eigen::Matrix4d registerToModel(const Cloud& observation, const Cloud& model, const ModelTarget& target, const KnownObjectParams& p) {
-  const PreparedCloudPtr prepared_observation = prepareCloud(fromCloud(observation), target.voxel, target.params);
-  RegistrationResult best;
-  best.fitness = -1;
-  for (int k = 0; k < std::max(1, p.yaw_starts); ++k) {
-    const double yaw = 2 * M_PI * k / std::max(1, p.yaw_starts);
-    const RegistrationResult r = registerPrepared(*prepared_observation, *target.prepared, target.params, yawStart(observation, model, yaw));
-    if (r.status == RegistrationStatus::Failed) continue;
-    if (r.fitness > best.fitness + 1e-9 || (std::abs(r.fitness - best.fitness) <= 1e-9 && r.rmse < best.rmse)) best = r;
-  }
-  return best.fitness < 0 ? yawStart(observation, model, 0) : best.transform;
 }
 
 // Each observation point, moved onto the model, against its nearest model point.
@@ -127,6 +96,43 @@ void fitResidualStatistics(const std::vector<Residuals>& views, KnownObject& obj
 
 }  // namespace
 
+// The model's samples (a copy the index points into), their index for the residuals, and the
+// same prepared for registration: built once per known object.
+struct KnownObjectSearch {
+  Cloud model;
+  KnnIndex index;
+  RegistrationParams params;
+  double voxel = 0;
+  PreparedCloudPtr prepared;
+
+  KnownObjectSearch(const Cloud& samples, const KnownObjectParams& p) : model(samples), index(model, 1) {
+    params.seed = p.seed;
+    params.threads = 1;
+    const CloudData data = fromCloud(model);
+    voxel = chooseVoxel(data, params);
+    // Normals turned outwards, towards a viewpoint far above the object.
+    prepared = prepareCloud(data, voxel, params, centroidOf(model).cast<float>() + Eigen::Vector3f(0, 0, 10));
+  }
+};
+
+namespace {
+
+// The best of the registrations from the yaw starts: the largest fitness, then the smallest rmse.
+Eigen::Matrix4d registerToModel(const Cloud& observation, const KnownObjectSearch& target, const KnownObjectParams& p) {
+  const PreparedCloudPtr prepared_observation = prepareCloud(fromCloud(observation), target.voxel, target.params);
+  RegistrationResult best;
+  best.fitness = -1;
+  for (int k = 0; k < std::max(1, p.yaw_starts); ++k) {
+    const double yaw = 2 * M_PI * k / std::max(1, p.yaw_starts);
+    const RegistrationResult r = registerPrepared(*prepared_observation, *target.prepared, target.params, yawStart(observation, target.model, yaw));
+    if (r.status == RegistrationStatus::Failed) continue;
+    if (r.fitness > best.fitness + 1e-9 || (std::abs(r.fitness - best.fitness) <= 1e-9 && r.rmse < best.rmse)) best = r;
+  }
+  return best.fitness < 0 ? yawStart(observation, target.model, 0) : best.transform;
+}
+
+}  // namespace
+
 KnownObject learnKnownObject(const sim::TriangleMesh& mesh, const KnownObjectParams& params) {
   KnownObject object;
   Random random(params.seed, 0);
@@ -136,14 +142,14 @@ KnownObject learnKnownObject(const sim::TriangleMesh& mesh, const KnownObjectPar
   normals.neighbours = 20;
   normals.threads = 1;
   estimateNormals(object.model, normals);
-  const KnnIndex index(object.model, 1);
-  const ModelTarget target = targetOf(object.model, params);
+  object.search = std::make_shared<const KnownObjectSearch>(object.model, params);
+  const KnownObjectSearch& search = *object.search;
   std::vector<Residuals> views;
   for (int v = 0; v < params.training_views; ++v) {
     Random view_random(params.seed, std::uint64_t(v) + 1);
     const Cloud view = displaced(partialView(mesh, params.view, view_random), view_random);
     if (view.size() < 10) continue;
-    views.push_back(residualsOf(view, registerToModel(view, object.model, target, params), index, params.match_distance));
+    views.push_back(residualsOf(view, registerToModel(view, search, params), search.index, params.match_distance));
   }
   fitResidualStatistics(views, object);
   std::vector<double> scores;
@@ -161,9 +167,10 @@ KnownObject learnKnownObject(const sim::TriangleMesh& mesh, const KnownObjectPar
 ObservationTest testObservation(const KnownObject& object, const Cloud& observation, const KnownObjectParams& params) {
   if (observation.size() < 10) throw InputError("observation", "fewer than 10 points: nothing to compare");
   ObservationTest t;
-  t.observation_to_model = registerToModel(observation, object.model, targetOf(object.model, params), params);
-  const KnnIndex index(object.model, 1);
-  const Residuals r = residualsOf(observation, t.observation_to_model, index, params.match_distance);
+  const std::shared_ptr<const KnownObjectSearch> search =
+      object.search ? object.search : std::make_shared<const KnownObjectSearch>(object.model, params);
+  t.observation_to_model = registerToModel(observation, *search, params);
+  const Residuals r = residualsOf(observation, t.observation_to_model, search->index, params.match_distance);
   t.score = scoreOf(r, object, params.distance_cap);
   t.threshold = object.threshold;
   t.matched_share = double(r.matched.size()) / double(r.points);

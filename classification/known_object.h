@@ -10,6 +10,7 @@
 // mean over the points is the observation's score. It is the same object when the score is
 // within `threshold_sigmas` standard deviations of the scores of the object's own training views.
 #include <cstdint>
+#include <memory>
 
 #include <Eigen/Core>
 
@@ -30,12 +31,15 @@ struct KnownObjectParams {
   std::uint64_t seed = 1;
 };
 
+struct KnownObjectSearch;            // the samples indexed and prepared for registration (internal)
+
 struct KnownObject {
   Cloud model;                      // the surface samples, z up, metres, with normals
   Eigen::Vector2d residual_mean = Eigen::Vector2d::Zero();  // (normal, tangential) offset, metres
   Eigen::Matrix2d residual_covariance = Eigen::Matrix2d::Identity();
   double score_mean = 0, score_stddev = 0;  // of the training views' scores
   double threshold = 0;             // scores up to this are the same object
+  std::shared_ptr<const KnownObjectSearch> search;  // set by learnKnownObject, shared by every test
 };
 
 struct ObservationTest {
