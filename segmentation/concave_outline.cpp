@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include <CGAL/Alpha_shape_2.h>
 #include <CGAL/Alpha_shape_face_base_2.h>
@@ -94,13 +95,39 @@ std::vector<Eigen::Vector2d> simplified(const std::vector<Eigen::Vector2d>& loop
   return out.size() >= 3 ? out : loop;
 }
 
+// The points that can lie on the outline: an empty disc of the alpha radius touching a point
+// holds a whole grid cell (of half that radius) within three cells of it, so a point whose cells
+// all round to that distance are occupied is inside the shape and is left out.
+std::vector<Kernel::Point_2> outerBand(const std::vector<Eigen::Vector2d>& points, double alpha_radius) {
+  const double cell = alpha_radius / 2;
+  constexpr int kReach = 3;
+  const auto key = [&](const Eigen::Vector2d& p) {
+    return std::pair<long, long>(long(std::floor(p.x() / cell)), long(std::floor(p.y() / cell)));
+  };
+  std::set<std::pair<long, long>> occupied;
+  for (const auto& p : points) occupied.insert(key(p));
+  const auto inside = [&](const std::pair<long, long>& c) {
+    for (long dy = -kReach; dy <= kReach; ++dy)
+      for (long dx = -kReach; dx <= kReach; ++dx)
+        if (!occupied.count({c.first + dx, c.second + dy})) return false;
+    return true;
+  };
+  std::map<std::pair<long, long>, bool> interior;
+  std::vector<Kernel::Point_2> band;
+  for (const auto& p : points) {
+    const auto c = key(p);
+    auto it = interior.find(c);
+    if (it == interior.end()) it = interior.emplace(c, inside(c)).first;
+    if (!it->second) band.emplace_back(p.x(), p.y());
+  }
+  return band;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector2d> concaveOutline(const std::vector<Eigen::Vector2d>& points, double alpha_radius, double tolerance) {
   if (points.size() < 3) return {};
-  std::vector<Kernel::Point_2> pts;
-  pts.reserve(points.size());
-  for (const auto& p : points) pts.emplace_back(p.x(), p.y());
+  const std::vector<Kernel::Point_2> pts = outerBand(points, alpha_radius);
   const AlphaShape shape(pts.begin(), pts.end(), alpha_radius * alpha_radius, AlphaShape::REGULARIZED);
   const std::vector<Eigen::Vector2d> loop = largestLoop(directedBoundary(shape));
   return loop.size() >= 3 ? simplified(loop, tolerance) : std::vector<Eigen::Vector2d>{};

@@ -67,6 +67,7 @@ struct PlaneImage {
   std::vector<int> on, behind;                     // point counts per cell: on the plane, behind it
   std::vector<int> front_count;                    // points from the band's back up to the handle depth ...
   std::vector<double> front_offset;                // ... and the sum of their offsets from the plane
+  std::vector<int> beyond;                         // points from the handle depth out to twice it
   std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
 
   // A cell whose points stand out of the plane on average (a handle, seen through the noise).
@@ -106,13 +107,18 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
   im.height = int(std::ceil(box.sizes().y() / p.cell)) + 2;
   const std::size_t cells = std::size_t(im.width) * std::size_t(im.height);
   im.on.assign(cells, 0), im.behind.assign(cells, 0), im.front_count.assign(cells, 0), im.front_offset.assign(cells, 0);
+  im.beyond.assign(cells, 0);
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d q = position(cloud, i) - im.origin;
     const double off = im.normal.dot(q);
-    if (off < -p.gap_depth || off > p.handle_depth) continue;
+    if (off < -p.gap_depth || off > 2 * p.handle_depth) continue;
     const int s = int(std::floor(im.right.dot(q) / p.cell)), t = int(std::floor(im.upward.dot(q) / p.cell));
     if (!im.inside(s, t)) continue;
     const int c = im.index(s, t);
+    if (off > p.handle_depth) {
+      ++im.beyond[c];
+      continue;
+    }
     if (off < -im.band) {
       ++im.behind[c];
       continue;
@@ -180,11 +186,11 @@ std::vector<bool> dilated(const PlaneImage& im, const std::vector<bool>& flag) {
   return out;
 }
 
-// The share of the ring of cells two cells around `r` that hold points on the plane.
-double surroundOnPlane(const PlaneImage& im, const Region& r) {
+// The share of the cells in the ring `width` cells wide around `r` that hold points on the plane.
+double onShareAround(const PlaneImage& im, const Region& r, int width) {
   int on = 0, total = 0;
-  for (int t = int(r.t0) - 2; t < int(r.t1) + 2; ++t)
-    for (int s = int(r.s0) - 2; s < int(r.s1) + 2; ++s) {
+  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
+    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s) {
       const bool ring = s < int(r.s0) || s >= int(r.s1) || t < int(r.t0) || t >= int(r.t1);
       if (!ring) continue;
       ++total;
@@ -197,6 +203,7 @@ double surroundOnPlane(const PlaneImage& im, const Region& r) {
 // (robust to noise wider than the handle's height), surrounded by the
 // plane and away from the image's border (a counter's edge or a chair in front is no handle).
 std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height) {
+  constexpr double kHandleSolidity = 0.2;
   std::vector<bool> proud(im.on.size(), false);
   for (int c = 0; c < int(proud.size()); ++c) proud[c] = im.proud(c, height);
   const std::vector<bool> grown = dilated(im, proud);  // a bar seen in pieces (its posts shadow it) is one handle
@@ -212,7 +219,17 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
     }
     const bool at_border = r.s0 <= 1 || r.t0 <= 1 || r.s1 >= im.width - 1 || r.t1 >= im.height - 1;
     if (group.size() < 5 || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5) continue;
-    if (surroundOnPlane(im, r) < 0.6) continue;  // a handle stands on a front
+    // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
+    // And it stands on a front: the plane shows all round it. Both as far as the sampling
+    // around it (sparse on a wall cabinet seen from below) lets cells hold points.
+    const double sampled = onShareAround(im, r, 10);
+    if (group.size() < kHandleSolidity * sampled * r.width() * r.height()) continue;
+    if (onShareAround(im, r, 2) < 0.6 * sampled) continue;
+    // And it is small: nothing stands farther out in front of it (as a shelf board or a bottle
+    // in front of a wall would).
+    int near = 0, far = 0;
+    for (int c : group) near += im.front_count[c], far += im.beyond[c];
+    if (far > kHandleSolidity * near) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
@@ -332,85 +349,6 @@ struct Cuts {
   std::vector<AxisLine> vertical, horizontal;  // positions in s, in t
 };
 
-struct Leaf {
-  Region region;
-  std::vector<const ImageHandle*> handles;
-};
-
-class Splitter {
-  static constexpr double kLeastPart = 0.03;  // metres
-
- public:
-  Splitter(const Cuts& cuts, const std::vector<ImageHandle>& handles, const FrontParams& p)
-      : cuts_(cuts), handles_(handles), p_(p) {}
-
-  void split(const Region& r, std::vector<Leaf>& leaves) const {
-    std::vector<const ImageHandle*> inside;
-    for (const ImageHandle& h : handles_)
-      if (r.contains(h.centre)) inside.push_back(&h);
-    Region a, b;
-    if (cutAlongLine(r, a, b) || (inside.size() >= 2 && cutBetweenHandles(r, inside, a, b))) {
-      split(a, leaves);
-      split(b, leaves);
-      return;
-    }
-    leaves.push_back({r, inside});
-  }
-
- private:
-  // The best-supported line across the region. A line close to the region's border may cut off
-  // a sliver (a plinth, a reveal), which is then too small to be a front.
-  bool cutAlongLine(const Region& r, Region& a, Region& b) const {
-    const double min_w = kLeastPart / p_.cell, min_h = kLeastPart / p_.cell;
-    double best = p_.min_side_support;
-    bool found = false;
-    for (const AxisLine& l : cuts_.vertical) {
-      if (l.position < r.s0 + min_w || l.position > r.s1 - min_w) continue;
-      const double c = l.coverage(r.t0, r.t1, p_.cell);
-      if (c > best) best = c, found = true, a = r, b = r, a.s1 = b.s0 = l.position;
-    }
-    for (const AxisLine& l : cuts_.horizontal) {
-      if (l.position < r.t0 + min_h || l.position > r.t1 - min_h) continue;
-      const double c = l.coverage(r.s0, r.s1, p_.cell);
-      if (c > best) best = c, found = true, a = r, b = r, a.t1 = b.t0 = l.position;
-    }
-    return found;
-  }
-
-  // Midway across the widest free gap between the handles' extents. Fronts side by side carry
-  // their handles at one height, so a cut between handles along s (a vertical cut) needs the
-  // handles either side of it to share a height; stacked fronts may differ in both.
-  bool cutBetweenHandles(const Region& r, const std::vector<const ImageHandle*>& inside, Region& a, Region& b) const {
-    double best_gap = 0;
-    bool found = false;
-    for (const bool vertical : {true, false}) {
-      std::vector<const ImageHandle*> sorted = inside;
-      const auto lo_of = [&](const ImageHandle* h) { return vertical ? h->extent.s0 : h->extent.t0; };
-      const auto hi_of = [&](const ImageHandle* h) { return vertical ? h->extent.s1 : h->extent.t1; };
-      std::sort(sorted.begin(), sorted.end(), [&](const auto* x, const auto* y) { return lo_of(x) < lo_of(y); });
-      const double lo = vertical ? r.s0 : r.t0, hi = vertical ? r.s1 : r.t1;
-      const double least = (vertical ? p_.min_width : p_.min_height) / p_.cell;
-      const ImageHandle* reach = sorted.front();
-      for (std::size_t k = 1; k < sorted.size(); ++k) {
-        const ImageHandle* next = sorted[k];
-        const double gap = lo_of(next) - hi_of(reach), at = (lo_of(next) + hi_of(reach)) / 2;
-        const bool same_height = std::min(reach->extent.t1, next->extent.t1) > std::max(reach->extent.t0, next->extent.t0);
-        if (gap > best_gap && at - lo >= least && hi - at >= least && (!vertical || same_height)) {
-          best_gap = gap, found = true, a = r, b = r;
-          (vertical ? a.s1 : a.t1) = at;
-          (vertical ? b.s0 : b.t0) = at;
-        }
-        if (hi_of(next) > hi_of(reach)) reach = next;
-      }
-    }
-    return found;
-  }
-
-  const Cuts& cuts_;
-  const std::vector<ImageHandle>& handles_;
-  const FrontParams& p_;
-};
-
 // The share of a side's cells (the cells along its border row or column, one cell either side
 // of it) that hold an edge point (or a gap). Sides in order bottom, right, top, left.
 double sideSupport(const std::vector<bool>& flag, const PlaneImage& im, double from, double to, double at, bool vertical) {
@@ -427,16 +365,196 @@ double sideSupport(const std::vector<bool>& flag, const PlaneImage& im, double f
   return total ? double(supported) / total : 0;
 }
 
-std::array<double, 4> sidesSupport(const std::vector<bool>& flag, const PlaneImage& im, const Region& r) {
-  return {sideSupport(flag, im, r.s0, r.s1, r.t0, false), sideSupport(flag, im, r.t0, r.t1, r.s1 - 1, true),
-          sideSupport(flag, im, r.s0, r.s1, r.t1 - 1, false), sideSupport(flag, im, r.t0, r.t1, r.s0, true)};
-}
-
 double fillOf(const std::vector<bool>& occupied, const PlaneImage& im, const Region& r) {
   int on = 0, total = 0;
   for (int t = int(r.t0); t < int(r.t1); ++t)
     for (int s = int(r.s0); s < int(r.s1); ++s) ++total, on += im.inside(s, t) && occupied[im.index(s, t)];
   return total ? double(on) / total : 0;
+}
+
+// The share of occupied cells between the lowest and the highest occupied cell of each column of
+// r: a front seen only in part (a wall cabinet from below) is filled up to where the sensor's view
+// of it ends, not empty above that.
+double seenFillOf(const std::vector<bool>& occupied, const PlaneImage& im, const Region& r) {
+  int on = 0, spanned = 0;
+  for (int s = int(r.s0); s < int(r.s1); ++s) {
+    int lowest = -1, highest = -1, here = 0;
+    for (int t = int(r.t0); t < int(r.t1); ++t)
+      if (im.inside(s, t) && occupied[im.index(s, t)]) {
+        if (lowest < 0) lowest = t;
+        highest = t, ++here;
+      }
+    if (lowest >= 0) on += here, spanned += highest - lowest + 1;
+  }
+  return spanned ? double(on) / spanned : 0;
+}
+
+struct Leaf {
+  Region region;
+  std::vector<const ImageHandle*> handles;
+};
+
+// A piece read as a row of columns side by side (the carcasses' widths), each a stack of fronts.
+// Where the gaps between fronts are invisible (most of them, to a sensor looking down), the
+// handles tell the layout: a drawer carries its handle in the middle of its width, a door near
+// its free edge, and a handle never spans two fronts. The columns are chosen by dynamic
+// programming over the cut positions: each handle scores how well it fits its column, each cut
+// how much gap or line evidence runs along it.
+class Layout {
+  static constexpr double kLeastPart = 0.03;      // metres
+  static constexpr double kUnexplained = 16;      // cost of a handle that fits neither way (squared tolerances)
+  static constexpr double kEmptyColumn = 2;       // cost of a column without a handle
+  static constexpr double kCut = 1;               // cost of a cut (fewer fronts, stacked, explain alike) ...
+  static constexpr double kEvidence = 6;          // ... less this much times its evidence (share of its length)
+  static constexpr double kBalance = 0.5;         // per square metre of a handled column's width: of two
+                                                  // layouts the handles explain alike, the more even one
+
+ public:
+  Layout(const PlaneImage& im, const Cuts& cuts, const std::vector<bool>& occupied, const std::vector<bool>& gap,
+         const std::vector<ImageHandle>& handles, const FrontParams& p)
+      : im_(im), cuts_(cuts), occupied_(occupied), gap_(gap), handles_(handles), p_(p) {}
+
+  std::vector<Leaf> leaves(const Region& r) const {
+    std::vector<Leaf> out;
+    for (const Region& column : columns(r)) splitStack(column, out);
+    return out;
+  }
+
+ private:
+  std::vector<const ImageHandle*> handlesIn(const Region& r) const {
+    std::vector<const ImageHandle*> inside;
+    for (const ImageHandle& h : handles_)
+      if (r.contains(h.centre)) inside.push_back(&h);
+    return inside;
+  }
+
+  // Squared tolerances by which a handle misses its place on a front spanning [a, b) in s:
+  // the middle (a drawer, or a door with a central handle) or the door's inset from a side
+  // edge, in the outer quarter of the width. A vertical bar belongs to a door.
+  double handleCost(const ImageHandle& h, double a, double b) const {
+    if (h.extent.s0 < a || h.extent.s1 > b) return kUnexplained;
+    const double tolerance = p_.handle_tolerance / p_.cell;
+    const double inset = std::min(h.centre.x() - a, b - h.centre.x());
+    const double edge = (inset - p_.handle_inset / p_.cell) / tolerance;
+    double cost = inset <= (b - a) / 4 ? edge * edge : kUnexplained;
+    if (!h.handle.vertical) {
+      const double middle = (h.centre.x() - (a + b) / 2) / tolerance;
+      cost = std::min(cost, middle * middle);
+    }
+    return std::min(cost, kUnexplained);
+  }
+
+  // The cost of a column [a, b) over the rows of r; infinite where it cannot be one.
+  double columnCost(const Region& r, double a, double b) const {
+    const Region column{a, b, r.t0, r.t1};
+    const std::vector<const ImageHandle*> inside = handlesIn(column);
+    if (inside.empty()) return (b - a) * p_.cell >= kLeastPart ? kEmptyColumn : INFINITY;
+    const double width = (b - a) * p_.cell;
+    if (width < p_.min_width || width > p_.max_width) return INFINITY;
+    double cost = kBalance * width * width;
+    for (std::size_t i = 0; i < inside.size(); ++i) {
+      cost += handleCost(*inside[i], a, b);
+      // Handles side by side at one height are on two fronts, so in two columns.
+      for (std::size_t j = 0; j < i; ++j)
+        if (std::min(inside[i]->extent.t1, inside[j]->extent.t1) > std::max(inside[i]->extent.t0, inside[j]->extent.t0))
+          cost += kUnexplained;
+    }
+    return cost;
+  }
+
+  // The evidence for a vertical cut at s over the rows of r: the gap cells along it, or the
+  // coverage of a detected line there.
+  double cutEvidence(const Region& r, double s) const {
+    double evidence = sideSupport(gap_, im_, r.t0, r.t1, s, true);
+    for (const AxisLine& l : cuts_.vertical)
+      if (std::abs(l.position - s) <= 1.5) evidence = std::max(evidence, l.coverage(r.t0, r.t1, p_.cell));
+    return evidence;
+  }
+
+  std::vector<Region> columns(const Region& r) const {
+    const int n = int(r.width());
+    if (n <= 0) return {};
+    std::vector<double> best(n + 1, INFINITY);
+    std::vector<int> from(n + 1, -1);
+    std::vector<double> cut(n, 0);
+    for (int i = 1; i < n; ++i) cut[i] = kCut - kEvidence * cutEvidence(r, r.s0 + i);
+    best[0] = 0;
+    for (int j = 1; j <= n; ++j)
+      for (int i = 0; i < j; ++i) {
+        if (!std::isfinite(best[i])) continue;
+        const double cost = best[i] + cut[i] + columnCost(r, r.s0 + i, r.s0 + j);
+        if (cost < best[j]) best[j] = cost, from[j] = i;
+      }
+    if (!std::isfinite(best[n])) return {r};
+    std::vector<Region> out;
+    for (int j = n; j > 0; j = from[j]) out.push_back({r.s0 + from[j], r.s0 + j, r.t0, r.t1});
+    std::reverse(out.begin(), out.end());
+    return out;
+  }
+
+  // A column cut along its best-supported horizontal lines, then between stacked handles.
+  void splitStack(const Region& r, std::vector<Leaf>& leaves) const {
+    const std::vector<const ImageHandle*> inside = handlesIn(r);
+    Region a, b;
+    if (cutAlongLine(r, a, b) || (inside.size() >= 2 && cutBetweenStackedHandles(r, inside, a, b))) {
+      splitStack(a, leaves);
+      splitStack(b, leaves);
+      return;
+    }
+    leaves.push_back({r, inside});
+  }
+
+  // The best-supported line across the column that cuts off a sliver (a plinth, a reveal: too
+  // small to be a front) or has a front's fill of points on both sides (the ragged edge of what
+  // the sensor saw is no border).
+  bool cutAlongLine(const Region& r, Region& a, Region& b) const {
+    const double least = kLeastPart / p_.cell;
+    double best = p_.min_side_support;
+    bool found = false;
+    for (const AxisLine& l : cuts_.horizontal) {
+      if (l.position < r.t0 + least || l.position > r.t1 - least) continue;
+      const double c = l.coverage(r.s0, r.s1, p_.cell);
+      Region below = r, above = r;
+      below.t1 = above.t0 = l.position;
+      const bool sliver = std::min(below.height(), above.height()) * p_.cell < p_.min_height;
+      const bool filled = fillOf(occupied_, im_, below) >= p_.min_fill && fillOf(occupied_, im_, above) >= p_.min_fill;
+      if (c > best && (sliver || filled)) best = c, found = true, a = below, b = above;
+    }
+    return found;
+  }
+
+  // Stacked drawers carry their handles alike, in the middle at one distance below their top
+  // edge: the top front shows how far, so the cut above a lower drawer's handle lies that far
+  // above it. Above a door's handle (off the middle), or where that distance does not fall
+  // between the two handles, the cut is midway between them.
+  bool cutBetweenStackedHandles(const Region& r, std::vector<const ImageHandle*> inside, Region& a, Region& b) const {
+    std::sort(inside.begin(), inside.end(), [](const auto* x, const auto* y) { return x->centre.y() > y->centre.y(); });
+    const double below_top = r.t1 - inside.front()->centre.y();
+    const ImageHandle* upper = inside[0];
+    const ImageHandle* lower = inside[1];
+    if (lower->extent.t1 >= upper->extent.t0) return false;  // side by side: the columns should have parted them
+    const bool lower_in_middle = std::abs(lower->centre.x() - (r.s0 + r.s1) / 2) * p_.cell <= p_.handle_tolerance;
+    double at = lower->centre.y() + below_top;
+    if (!lower_in_middle || at <= lower->extent.t1 || at >= upper->extent.t0) at = (lower->extent.t1 + upper->extent.t0) / 2;
+    at = std::round(at);
+    const double least = p_.min_height / p_.cell;
+    if (at - r.t0 < least || r.t1 - at < least) return false;
+    a = r, b = r;
+    a.t1 = b.t0 = at;
+    return true;
+  }
+
+  const PlaneImage& im_;
+  const Cuts& cuts_;
+  const std::vector<bool>& occupied_;
+  const std::vector<bool>& gap_;
+  const std::vector<ImageHandle>& handles_;
+  const FrontParams& p_;
+};
+
+std::array<double, 4> sidesSupport(const std::vector<bool>& flag, const PlaneImage& im, const Region& r) {
+  return {sideSupport(flag, im, r.s0, r.s1, r.t0, false), sideSupport(flag, im, r.t0, r.t1, r.s1 - 1, true),
+          sideSupport(flag, im, r.s0, r.s1, r.t1 - 1, false), sideSupport(flag, im, r.t0, r.t1, r.s0, true)};
 }
 
 // Door or drawer from the front's shape and handle: a vertical bar, or a handle near a side
@@ -500,11 +618,11 @@ std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& p
   const std::vector<LineFamily> families = groupIntoLines(segments, p.lines);
   const Cuts cuts{axisLines(families, Eigen::Vector2d::UnitY(), p.lines.direction_tolerance_deg, p.cell),
                   axisLines(families, Eigen::Vector2d::UnitX(), p.lines.direction_tolerance_deg, p.cell)};
-  std::vector<Leaf> leaves;
-  Splitter(cuts, handles, p).split(occupiedBounds(occupied, im), leaves);
+  const std::vector<Leaf> leaves = Layout(im, cuts, occupied, edges.gap, handles, p).leaves(occupiedBounds(occupied, im));
   const auto sized = [&](const Region& r) {
     return r.width() * p.cell >= p.min_width && r.width() * p.cell <= p.max_width && r.height() * p.cell >= p.min_height &&
-           r.height() * p.cell <= p.max_height && fillOf(occupied, im, r) >= p.min_fill;
+           r.height() * p.cell <= p.max_height && seenFillOf(occupied, im, r) >= p.min_fill &&
+           fillOf(occupied, im, r) >= p.min_seen_share;
   };
   std::vector<const Leaf*> handled;
   for (const Leaf& leaf : leaves)

@@ -3,11 +3,13 @@
 // For every vertical plane piece, the model is read as an image of the plane: points on it, points
 // behind it (the gaps between fronts, which open onto the carcass) and points standing proud
 // (handles). Edge points - the piece's border and the gap cells - give WRANSAC line segments,
-// joined into vertical and horizontal lines; the piece is then cut along its best-supported
-// lines, and where two handles share a part with no line between them, midway between the
-// handles (one front, one handle), until every part is a rectangle bounded by four lines. Parts
-// within the size limits that carry a handle, or a gap along a side, are the fronts; a class
-// (door or drawer) follows from their shape and handle.
+// joined into vertical and horizontal lines. The piece is then laid out as columns side by side,
+// each a stack of fronts: most gaps between fronts are invisible, so the columns are chosen (by
+// dynamic programming) where the handles fit them best - a drawer's handle in the middle of its
+// width, a door's near its free edge, one front per handle at a height - and where vertical
+// lines run; a column is cut along its well-supported horizontal lines and between its stacked
+// handles. Parts within the size limits that carry a handle, or a gap along a side, are the
+// fronts; a class (door or drawer) follows from their shape and handle.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -40,8 +42,11 @@ struct FrontParams {
   double gap_depth = 0.10;        // metres behind the plane still counted as seen through a gap
   double handle_depth = 0.08;     // metres in front of the plane still counted as a handle
   double handle_height = 0.015;   // metres: a handle's cells stand this far out on average
+  double handle_inset = 0.04;     // metres from a door's free edge to its handle's centre, typically
+  double handle_tolerance = 0.02; // metres a handle may miss the middle of a drawer or a door's inset
   double min_side_support = 0.5;  // share of a cut (or a side) that edge points must cover
-  double min_fill = 0.6;          // share of a front's cells that lie on the plane (or a handle)
+  double min_fill = 0.6;          // share of a front's cells on the plane (or a handle), up to where the view of it ends
+  double min_seen_share = 0.3;    // share of a front's whole rectangle that the scans saw
   double max_depth = 1.2;         // metres: the farthest a wall behind a front may be to give its depth
   LineParams lines;               // through the border of the plane's points
   LineParams gap_lines = sparseLines();  // through the gap cells, which a scan hits only here and there

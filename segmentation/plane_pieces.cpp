@@ -157,7 +157,7 @@ std::vector<PlanePiece> findPlanePieces(const Cloud& cloud, const PlanePiecePara
       std::vector<Eigen::Vector3d> members;
       for (std::uint32_t i : pieces[k]) members.push_back(position(cloud, i));
       s.outline = outlineOnPlane(members, fit.plane.head<3>(), fit.plane[3]);
-      s.boundary = concaveOutlineOnPlane(members, fit.plane.head<3>(), fit.plane[3], 2 * p.cell, p.cell / 2);
+      if (p.concave_boundary) s.boundary = concaveOutlineOnPlane(members, fit.plane.head<3>(), fit.plane[3], 2 * p.cell, p.cell / 2);
       s.points = pointsOnPiece(cloud, s, fit.band);
       pieces_found.push_back(std::move(s));
     }

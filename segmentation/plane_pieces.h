@@ -21,6 +21,7 @@ struct PlanePieceParams {
   double cell = 0.02;              // metres: grid for area, connectivity and the outline
   double min_area = 0.06;          // square metres: smaller pieces are dropped
   int max_planes = 12;
+  bool concave_boundary = false;   // also the pieces' concave outlines (costly on large pieces; tables need them)
   std::uint64_t seed = 1;
 };
 
@@ -30,7 +31,7 @@ struct PlanePiece {
   double band = 0;                        // metres: the plane's band, adapted to its noise
   std::vector<std::uint32_t> points;      // every point within the band inside the outline, ascending
   std::vector<Eigen::Vector3d> outline;   // convex, counter-clockwise seen from along the normal
-  std::vector<Eigen::Vector3d> boundary;  // concave (alpha shape of radius 2 cells), counter-clockwise; empty where that fails
+  std::vector<Eigen::Vector3d> boundary;  // with concave_boundary: concave (alpha shape of radius 2 cells), counter-clockwise; empty where that fails
 };
 
 // Needs normals. Every piece of at least min_area, by falling area.

@@ -31,6 +31,7 @@ bool coveredFromAbove(const Cloud& cloud, const std::vector<SupportSurface>& pie
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& p) {
   PlanePieceParams pieces = p.planes;
   pieces.direction = p.up.normalized();
+  pieces.concave_boundary = true;
   std::vector<SupportSurface> surfaces;
   for (PlanePiece& piece : findPlanePieces(cloud, pieces)) {
     SupportSurface s;

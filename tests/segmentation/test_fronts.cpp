@@ -57,9 +57,9 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
   ASSERT_TRUE(s.merged.open_model.has_value());
   const EnvironmentModel m = modelEnvironment(s.merged.model.cloud, EnvironmentParams{}, &s.merged.open_model->cloud);
   const nlohmann::json scores = sim::evaluateMap(s.truth, environmentDocument(m, {}), "segments");
-  EXPECT_GE(scores["front_recall"].get<double>(), 0.8) << scores.dump();
-  EXPECT_GE(scores["front_precision"].get<double>(), 0.6) << scores.dump();
-  EXPECT_GE(scores["door_drawer_accuracy"].get<double>(), 0.9) << scores.dump();
+  EXPECT_GE(scores["front_recall"].get<double>(), 0.9) << scores.dump();
+  EXPECT_GE(scores["front_precision"].get<double>(), 0.75) << scores.dump();
+  EXPECT_GE(scores["door_drawer_accuracy"].get<double>(), 0.95) << scores.dump();
   EXPECT_LT(scores["corner_error"].get<double>(), 0.05) << scores.dump();
   EXPECT_EQ(scores["opened_matched"].get<int>(), 4) << scores.dump();
   EXPECT_EQ(scores["opened_articulation_accuracy"].get<double>(), 1.0) << scores.dump();
