@@ -463,9 +463,13 @@ class Layout {
   }
 
   // The evidence for a vertical cut at s over the rows of r: the gap cells along it, or the
-  // coverage of a detected line there.
+  // coverage of a detected line there that has the plane on both sides (the ragged edge of what
+  // the sensor saw is no border between fronts).
   double cutEvidence(const Region& r, double s) const {
     double evidence = sideSupport(gap_, im_, r.t0, r.t1, s, true);
+    const double strip = kLeastPart / p_.cell;
+    const double left = fillOf(occupied_, im_, {s - strip, s, r.t0, r.t1}), right = fillOf(occupied_, im_, {s, s + strip, r.t0, r.t1});
+    if (std::min(left, right) < 0.5 * std::max(left, right)) return evidence;
     for (const AxisLine& l : cuts_.vertical)
       if (std::abs(l.position - s) <= 1.5) evidence = std::max(evidence, l.coverage(r.t0, r.t1, p_.cell));
     return evidence;
@@ -630,13 +634,14 @@ std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& p
   std::vector<DetectedFront> fronts;
   for (const Leaf& leaf : leaves) {
     if (!sized(leaf.region) || leaf.handles.size() > 1) continue;
-    // A part without a handle is a front only when a gap shows along a side and it borders a
-    // front with a handle (push-to-open fronts in a row of handled ones); else it is a panel.
+    // A part without a handle is a front only when gaps show along two of its sides and it
+    // borders a front with a handle (push-to-open fronts in a row of handled ones); else it is a
+    // panel. (One side's gap is too easily noise: on camera models it passed walls as fronts.)
     if (leaf.handles.empty()) {
       const std::array<double, 4> gaps = sidesSupport(edges.gap, im, leaf.region);
-      const bool gap_side = *std::max_element(gaps.begin(), gaps.end()) >= p.min_side_support;
+      const auto gap_sides = std::count_if(gaps.begin(), gaps.end(), [&](double g) { return g >= p.min_side_support; });
       const bool beside = std::any_of(handled.begin(), handled.end(), [&](const Leaf* h) { return bordering(h->region, leaf.region); });
-      if (!gap_side || !beside) continue;
+      if (gap_sides < 2 || !beside) continue;
     }
     fronts.push_back(frontOf(im, leaf, sidesSupport(edges.edge, im, leaf.region)));
   }

@@ -34,7 +34,7 @@ inline LineParams sparseLines() {
 
 struct FrontParams {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double min_width = 0.10, max_width = 1.50;    // metres; doors are 30-150 cm, drawers wider than tall
+  double min_width = 0.15, max_width = 1.50;    // metres; doors are 30-150 cm, the narrowest units (pull-outs) 15 cm
   double min_height = 0.10, max_height = 1.50;  // metres; drawer fronts are often only 12-25 cm tall
   double min_plane_area = 0.04;   // square metres: smaller vertical pieces hold no front
   double plane_distance = 0.015;  // metres: least band of a front plane (widened to its noise)

@@ -1,8 +1,11 @@
 // Line segments on known edges, and fronts with their motion on a simulated kitchen scored by the
 // simulator's own scorer against its ground truth.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/session.h"
+#include "segmentation/fronts.h"
 #include "registration/merge.h"
 #include "semantic_map/map_document.h"
 #include "simulation/evaluate.h"
@@ -31,6 +34,52 @@ TEST(LineSegments, TheBorderOfARectangleAndASparseGapGiveTwoPerpendicularFamilie
     const double from = 0.0, to = vertical ? 0.5 : 0.8;
     const double sign = (vertical ? f.direction.y() : f.direction.x()) > 0 ? 1 : -1;
     EXPECT_GT(sign > 0 ? outer.coverage(from, to) : outer.coverage(-to, -from), 0.9);
+  }
+}
+
+// A row of fronts facing -y whose gaps no sensor saw: only the handles (bars 3 cm proud, hiding
+// the plane behind them) tell where one front ends and the next begins.
+Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles) {
+  Cloud cloud;
+  const auto add = [&](double x, double y, double z) {
+    Point q;
+    q.x = float(x), q.y = float(y), q.z = float(z);
+    q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
+    cloud.push_back(q);
+  };
+  const auto onHandle = [&](double x, double z) {
+    return std::any_of(handles.begin(), handles.end(), [&](const auto& h) { return h.contains(Eigen::Vector2d(x, z)); });
+  };
+  for (double x = 0.0025; x < 1.2; x += 0.005)
+    for (double z = 0.1025; z < 0.86; z += 0.005) add(x, 0.0, z), onHandle(x, z) ? add(x, -0.03, z) : void();
+  for (auto it = cloud.begin(); it != cloud.end();)  // the bars hide the plane behind them
+    it = it->y == 0.0f && onHandle(it->x, it->z) ? cloud.erase(it) : it + 1;
+  return cloud;
+}
+
+TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
+  // A pair of doors (0-0.4, 0.4-0.8 m) with vertical bars at their shared edge, and three drawers
+  // stacked at 0.8-1.2 m (0.1-0.4, 0.4-0.65 and 0.65-0.86 m high) with horizontal bars in their
+  // middle, 5 cm below their tops.
+  const auto box = [](double x0, double z0, double x1, double z1) {
+    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
+  };
+  const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
+                                           box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
+                                           box(0.94, 0.34, 1.06, 0.36)});
+  std::vector<DetectedFront> fronts = findFronts(cloud, FrontParams{});
+  std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
+    return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
+  });
+  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
+                                                       {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
+  ASSERT_EQ(fronts.size(), expected.size());
+  for (std::size_t k = 0; k < fronts.size(); ++k) {
+    EXPECT_NEAR(fronts[k].corners[0].x(), expected[k][0], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[0].z(), expected[k][1], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
+    EXPECT_EQ(fronts[k].cls, k < 2 ? "cabinet" : "drawer") << k;
   }
 }
 
