@@ -533,9 +533,9 @@ class Layout {
   // between the two handles, the cut is midway between them.
   bool cutBetweenStackedHandles(const Region& r, std::vector<const ImageHandle*> inside, Region& a, Region& b) const {
     std::sort(inside.begin(), inside.end(), [](const auto* x, const auto* y) { return x->centre.y() > y->centre.y(); });
-    const double below_top = r.t1 - inside.front()->centre.y();
     const ImageHandle* upper = inside[0];
     const ImageHandle* lower = inside[1];
+    const double below_top = r.t1 - upper->centre.y();
     if (lower->extent.t1 >= upper->extent.t0) return false;  // side by side: the columns should have parted them
     const bool lower_in_middle = std::abs(lower->centre.x() - (r.s0 + r.s1) / 2) * p_.cell <= p_.handle_tolerance;
     double at = lower->centre.y() + below_top;
