@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 struct Totals {
   double seen = 0, matched_seen = 0, matched = 0, mapped = 0, classes_right = 0, opened = 0, opened_right = 0;
   double corner_sum = 0, table_error_sum = 0, seeds = 0;
+  double obstacles_seen = 0, obstacles_found = 0, obstacles_mapped = 0, obstacles_right = 0;
   void add(const nlohmann::json& s) {
     const double matched_here = s["fronts_matched"].get<double>();
     seen += s["fronts_seen"].get<double>();
@@ -45,14 +46,21 @@ struct Totals {
     opened_right += s["opened_articulation_accuracy"].get<double>() * s["opened_matched"].get<double>();
     if (!s["corner_error"].is_null()) corner_sum += s["corner_error"].get<double>() * matched_here;
     table_error_sum += s.value("table_height_error", 0.0);
+    obstacles_seen += s["obstacles_seen"].get<double>();
+    obstacles_found += s["obstacle_recall"].get<double>() * s["obstacles_seen"].get<double>();
+    obstacles_mapped += s["obstacles_mapped"].get<double>();
+    obstacles_right += s["obstacle_precision"].get<double>() * s["obstacles_mapped"].get<double>();
     seeds += 1;
   }
   void print(const char* label) const {
     std::printf("  %-8s seeds %2.0f  front recall %.3f (%3.0f/%3.0f seen)  precision %.3f (%3.0f/%3.0f)  corner error %.1f cm  "
-                "door/drawer %.3f  opened fronts' articulation %.3f (%2.0f)  table height error %.1f mm\n",
+                "door/drawer %.3f  opened fronts' articulation %.3f (%2.0f)  table height error %.1f mm  "
+                "obstacle recall %.3f (%2.0f/%2.0f) precision %.3f (%2.0f/%2.0f)\n",
                 label, seeds, matched_seen / std::max(1.0, seen), matched_seen, seen, matched / std::max(1.0, mapped), matched,
                 mapped, 100 * corner_sum / std::max(1.0, matched), classes_right / std::max(1.0, matched),
-                opened_right / std::max(1.0, opened), opened, 1000 * table_error_sum / std::max(1.0, seeds));
+                opened_right / std::max(1.0, opened), opened, 1000 * table_error_sum / std::max(1.0, seeds),
+                obstacles_found / std::max(1.0, obstacles_seen), obstacles_found, obstacles_seen,
+                obstacles_right / std::max(1.0, obstacles_mapped), obstacles_right, obstacles_mapped);
   }
 };
 
@@ -128,13 +136,15 @@ int main(int argc, char** argv) {
     const nlohmann::json s = sim::evaluateMap(truth, environmentDocument(m, {dir, seed, {}}), "segments");
     const std::string sensor = p.sensor.kind == sim::SensorKind::Laser ? "laser" : p.sensor.color ? "camera" : "camera-bw";
     std::printf("  seed %2llu %-9s %d units  %8zu points  %.2f s  fronts %2d seen %2d matched %2d mapped  recall %.2f precision %.2f  "
-                "corner %.1f cm  door/drawer %.2f  opened %d articulation %.2f  table height error %.1f mm\n",
+                "corner %.1f cm  door/drawer %.2f  opened %d articulation %.2f  table height error %.1f mm  "
+                "obstacles %d seen %d mapped recall %.2f precision %.2f\n",
                 (unsigned long long)seed, sensor.c_str(), p.kitchen.base_units, merged.model.size(), seconds,
                 s["fronts_seen"].get<int>(), s["fronts_matched"].get<int>(), s["fronts_mapped"].get<int>(),
                 s["front_recall"].get<double>(), s["front_precision"].get<double>(),
                 s["corner_error"].is_null() ? 0.0 : 100 * s["corner_error"].get<double>(), s["door_drawer_accuracy"].get<double>(),
                 s["opened_matched"].get<int>(), s["opened_articulation_accuracy"].get<double>(),
-                1000 * s.value("table_height_error", 0.0));
+                1000 * s.value("table_height_error", 0.0), s["obstacles_seen"].get<int>(), s["obstacles_mapped"].get<int>(),
+                s["obstacle_recall"].get<double>(), s["obstacle_precision"].get<double>());
     comparePlaneFits(merged.model.cloud, seed);
     std::fflush(stdout);
     totals[p.sensor.kind == sim::SensorKind::Laser ? "laser" : "camera"].add(s);

@@ -51,11 +51,17 @@ EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& p
     FrontParams fronts = params.fronts;
     fronts.up = m.up;
     fronts.seed = fronts.lines.seed = fronts.gap_lines.seed = params.seed;
-    m.fronts = findFronts(cloud, fronts);
+    const std::vector<PlanePiece> vertical = findVerticalPieces(cloud, fronts);
+    m.fronts = findFronts(cloud, vertical, fronts);
     m.articulations = articulationsOf(cloud, m.fronts, open, params.articulation);
     markCounters(m.tables, m.fronts, m.up);
+    m.walls = findWalls(cloud, vertical, m.fronts, m.up, params.walls);
   }
-  m.objects = findObjectsOn(cloud, m.tables, params.objects, params.threads);
+  const std::vector<char> at_walls = pointsAtWalls(cloud, m.walls, m.up, params.walls);
+  m.objects = findObjectsOn(cloud, m.tables, params.objects, params.threads, at_walls);
+  if (m.ground && !params.tabletop)
+    m.obstacles = findObstacles(cloud, *m.ground, {m.tables, m.shelves, m.fronts, m.objects, at_walls}, params.obstacles,
+                                params.threads);
   return m;
 }
 

@@ -2,7 +2,8 @@
 // Environment modelling on one registered cloud, the stages of section IV in order: up, ground
 // and tables (or, for a table-top view, the dominant plane under the objects), cupboard and
 // drawer fronts with how they open (compared with the same place with fronts opened, when given),
-// and the objects standing on the tables.
+// the walls, the objects standing on the tables, and the obstacles: everything else that stands
+// on the ground.
 #include <optional>
 #include <vector>
 
@@ -11,8 +12,10 @@
 #include "core/cloud.h"
 #include "segmentation/articulation.h"
 #include "segmentation/fronts.h"
+#include "segmentation/obstacles.h"
 #include "segmentation/support_surfaces.h"
 #include "segmentation/tabletop_objects.h"
+#include "segmentation/walls.h"
 
 namespace kitchenmap {
 
@@ -23,6 +26,8 @@ struct EnvironmentParams {
   FrontParams fronts;
   ArticulationParams articulation;
   ObjectParams objects;
+  WallParams walls;
+  ObstacleParams obstacles;
   std::uint64_t seed = 1;     // of every random choice (passed to the stages)
   int threads = 0;
 };
@@ -35,6 +40,8 @@ struct EnvironmentModel {
   std::vector<DetectedFront> fronts;
   std::vector<Articulation> articulations;  // one per front: observed, or implied by its class
   std::vector<ObjectCandidate> objects;
+  std::vector<Wall> walls;
+  std::vector<Obstacle> obstacles;          // found only where the ground is known
   Eigen::AlignedBox3d bounds;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 
 #include <Eigen/Geometry>
@@ -666,20 +667,26 @@ std::optional<double> depthBehind(const DetectedFront& f, const std::vector<Plan
 
 }  // namespace
 
-std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& params) {
-  std::vector<DetectedFront> fronts;
+std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams& params) {
   PlanePieceParams pieces;
   pieces.inlier_distance = params.plane_distance;
   pieces.min_area = params.min_plane_area;
   pieces.seed = params.seed;
+  std::vector<PlanePiece> vertical;
   for (const Eigen::Vector3d& direction : wallDirections(cloud, params.up.normalized(), 4)) {
     pieces.direction = direction;
-    const std::vector<PlanePiece> found_pieces = findPlanePieces(cloud, pieces);
-    for (const PlanePiece& piece : found_pieces) {
-      std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
-      for (DetectedFront& f : found) f.depth = depthBehind(f, found_pieces, params.max_depth);
-      fronts.insert(fronts.end(), found.begin(), found.end());
-    }
+    std::vector<PlanePiece> found = findPlanePieces(cloud, pieces);
+    std::move(found.begin(), found.end(), std::back_inserter(vertical));
+  }
+  return vertical;
+}
+
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params) {
+  std::vector<DetectedFront> fronts;
+  for (const PlanePiece& piece : vertical) {
+    std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
+    for (DetectedFront& f : found) f.depth = depthBehind(f, vertical, params.max_depth);
+    fronts.insert(fronts.end(), found.begin(), found.end());
   }
   return fronts;
 }

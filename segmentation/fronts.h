@@ -20,6 +20,7 @@
 
 #include "core/cloud.h"
 #include "segmentation/line_segments.h"
+#include "segmentation/plane_pieces.h"
 
 namespace kitchenmap {
 
@@ -71,7 +72,11 @@ struct DetectedFront {
   double height() const { return (corners[3] - corners[0]).norm(); }
 };
 
-// Needs normals. Fronts of every vertical plane piece, piece by piece.
-std::vector<DetectedFront> findFronts(const Cloud& cloud, const FrontParams& params);
+// Needs normals. The vertical plane pieces (walls and front rows) along the main horizontal
+// directions of the normals.
+std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams& params);
+
+// The fronts of every piece of `vertical` (from findVerticalPieces), piece by piece.
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params);
 
 }  // namespace kitchenmap

@@ -2,36 +2,12 @@
 
 #include <algorithm>
 
-#include "core/knn.h"
+#include "segmentation/clusters.h"
 
 namespace kitchenmap {
-namespace {
-
-// Euclidean clusters of `cloud` (breadth-first over neighbours within `distance`).
-std::vector<std::vector<std::uint32_t>> euclideanClusters(const Cloud& cloud, double distance, int threads) {
-  const KnnIndex index(cloud, threads);
-  std::vector<char> seen(cloud.size(), 0);
-  std::vector<std::vector<std::uint32_t>> clusters;
-  std::vector<std::uint32_t> neighbours;
-  std::vector<float> squared;
-  for (std::uint32_t seed = 0; seed < cloud.size(); ++seed) {
-    if (seen[seed]) continue;
-    std::vector<std::uint32_t> cluster = {seed};
-    seen[seed] = 1;
-    for (std::size_t k = 0; k < cluster.size(); ++k) {
-      index.withinRadius(cloud[cluster[k]].getVector3fMap(), float(distance), neighbours, squared, false);
-      for (std::uint32_t n : neighbours)
-        if (!seen[n]) seen[n] = 1, cluster.push_back(n);
-    }
-    clusters.push_back(std::move(cluster));
-  }
-  return clusters;
-}
-
-}  // namespace
 
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
-                                           const ObjectParams& params, int threads) {
+                                           const ObjectParams& params, int threads, const std::vector<char>& taken) {
   std::vector<ObjectCandidate> objects;
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
     const Eigen::Vector3d up = surfaces[s].plane.head<3>();
@@ -39,6 +15,7 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
     std::vector<std::uint32_t> origin;
     std::vector<double> height;
     for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+      if (!taken.empty() && taken[i]) continue;
       const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
       const double h = up.dot(p) + surfaces[s].plane[3];
       if (h <= params.min_height || h > params.max_height || !insideOutline(surfaces[s].polygon, up, p)) continue;

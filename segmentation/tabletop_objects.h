@@ -26,7 +26,9 @@ struct ObjectCandidate {
   std::size_t surface = 0;            // index into the surfaces searched
 };
 
+// `taken` (empty, or one flag per point): points that are known to be something else (a wall
+// behind a counter), which no object holds.
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
-                                           const ObjectParams& params, int threads = 0);
+                                           const ObjectParams& params, int threads = 0, const std::vector<char>& taken = {});
 
 }  // namespace kitchenmap

@@ -11,7 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/pose_json.h"
-#include "semantic_map/detail/front_geometry.h"
+#include "semantic_map/detail/furniture_geometry.h"
 
 namespace kitchenmap {
 namespace {
@@ -77,6 +77,13 @@ std::string kitchenUrdf(const nlohmann::json& map) {
       at.z() -= thickness / 2;
       u << "  <joint name=\"" << id << "_fixed\" type=\"fixed\"><parent link=\"world\"/><child link=\"" << id
         << "\"/><origin xyz=\"" << xyz(at) << "\"/></joint>\n";
+    }
+    if (cls == "obstacle") {
+      const detail::ObstacleBox box(f);
+      linkWithBox(u, id, box.size.cwiseMax(0.01));
+      u << "  <joint name=\"" << id << "_fixed\" type=\"fixed\"><parent link=\"world\"/><child link=\"" << id
+        << "\"/><origin xyz=\"" << xyz(box.pose.translation()) << "\" rpy=\"" << xyz(detail::urdfRpy(box.pose.linear()))
+        << "\"/></joint>\n";
     }
     if (!f.contains("front") || !f.contains("articulation")) continue;
     const detail::FrontGeometry g(f);

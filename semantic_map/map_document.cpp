@@ -1,6 +1,7 @@
 #include "semantic_map/map_document.h"
 
 #include <ctime>
+#include <optional>
 
 #include "core/pose_json.h"
 
@@ -58,6 +59,25 @@ nlohmann::json frontJson(const DetectedFront& f, const Articulation& articulatio
   return j;
 }
 
+nlohmann::json obstacleJson(const Obstacle& o, const std::string& id) {
+  return {{"id", id}, {"class", "obstacle"}, {"pose", poseToJson(o.pose)},
+          {"dimensions", vectorToJson(o.dimensions)}, {"bbox", boxJson(o.bbox)}, {"points", o.points.size()}};
+}
+
+// The region's main axes: along its largest wall and across it, horizontal (else along the first
+// front row); none when neither was seen.
+nlohmann::json regionAxes(const EnvironmentModel& m) {
+  const Eigen::Vector3d up = m.up.normalized();
+  std::optional<Eigen::Vector3d> across;
+  std::size_t largest = 0;
+  for (const Wall& w : m.walls)
+    if (w.points.size() > largest) largest = w.points.size(), across = w.plane.head<3>();
+  if (!across && !m.fronts.empty()) across = m.fronts.front().normal;
+  if (!across) return nlohmann::json::array();
+  const Eigen::Vector3d y = (*across - up * up.dot(*across)).normalized(), x = y.cross(up);
+  return {vectorToJson(x), vectorToJson(y)};
+}
+
 nlohmann::json objectJson(const ObjectCandidate& c, std::size_t k, const std::vector<SupportSurface>& tables) {
   // Its pose: origin at the centre of its base, on the table's plane.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -81,11 +101,12 @@ nlohmann::json environmentDocument(const EnvironmentModel& m, const MapProvenanc
   for (const SupportSurface& t : m.tables) add(surfaceJson(t, next_id(), false));
   for (const SupportSurface& s : m.shelves) add(surfaceJson(s, next_id(), true));
   for (std::size_t k = 0; k < m.fronts.size(); ++k) add(frontJson(m.fronts[k], m.articulations[k], next_id()));
+  for (const Obstacle& o : m.obstacles) add(obstacleJson(o, next_id()));
   for (std::size_t k = 0; k < m.objects.size(); ++k) {
     objects.push_back(objectJson(m.objects[k], k, m.tables));
     object_ids.push_back(objects.back()["id"]);
   }
-  const nlohmann::json region = {{"id", "r0"}, {"class", "kitchen"}, {"bbox", boxJson(m.bounds)},
+  const nlohmann::json region = {{"id", "r0"}, {"class", "kitchen"}, {"bbox", boxJson(m.bounds)}, {"axes", regionAxes(m)},
                                  {"gateways", nlohmann::json::array()}, {"furniture", furniture_ids}, {"objects", object_ids}};
   return {{"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
           {"provenance", {{"version", KITCHENMAP_VERSION}, {"created", utcNow()}, {"seed", provenance.seed},

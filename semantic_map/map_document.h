@@ -1,7 +1,7 @@
 #pragma once
 // The semantic object map as JSON (formats.md section 2): the furniture (tables and counters,
-// cupboard and drawer fronts with their handles and articulation), the objects on the tables and
-// one region holding them, with the provenance of the run.
+// cupboard and drawer fronts with their handles and articulation, obstacles), the objects on the
+// tables and one region holding them, with the provenance of the run.
 #include <cstdint>
 #include <string>
 
@@ -18,8 +18,9 @@ struct MapProvenance {
 };
 
 // A complete section-2 document with one region ("scans" empty, objects of class "unknown").
-// Furniture ids: tables and counters first (f0...), then shelves, then fronts; objects o0...; an
-// object's "on" names its table.
+// Furniture ids: tables and counters first (f0...), then shelves, then fronts, then obstacles;
+// objects o0...; an object's "on" names its table. The region's axes run along and across its
+// largest wall.
 nlohmann::json environmentDocument(const EnvironmentModel& model, const MapProvenance& provenance);
 
 }  // namespace kitchenmap

@@ -14,6 +14,7 @@
 #include "core/errors.h"
 #include "core/pose_json.h"
 #include "resampling/rmls.h"
+#include "semantic_map/detail/furniture_geometry.h"
 #include "semantic_map/detail/polygon_mesh.h"
 #include "semantic_map/exports.h"
 #include "semantic_map/map_document.h"
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Formats.md section 2 class codes of model.pcd's `label`.
-enum LabelCode { kUnassigned = 0, kFloor = 1, kCabinet = 3, kDrawer = 4, kShelf = 5, kTable = 6, kObject = 8 };
+enum LabelCode { kUnassigned = 0, kFloor = 1, kWall = 2, kCabinet = 3, kDrawer = 4, kShelf = 5, kTable = 6, kObstacle = 7, kObject = 8 };
 
 template <typename Work>
 void timed(MapResult& r, const std::string& stage, Work work) {
@@ -117,8 +118,7 @@ nlohmann::json mapDocument(const MapResult& r, const MapParams& params, const nl
     map["objects"][k]["ranking"] = ranking;
   }
   map["obstacles"] = {{"octomap", "obstacles.bt"}, {"resolution", params.obstacle_resolution}};
-  for (auto& f : map["furniture"])
-    if (f.contains("front") || f.contains("polygon")) f["mesh"] = "meshes/" + f["id"].get<std::string>() + ".ply";
+  for (auto& f : map["furniture"]) f["mesh"] = "meshes/" + f["id"].get<std::string>() + ".ply";
   for (auto& o : map["objects"]) o["mesh"] = "meshes/" + o["id"].get<std::string>() + ".ply";
   return map;
 }
@@ -141,15 +141,24 @@ PointLabels labelPoints(const MapResult& r) {
   const auto mark = [&](const std::vector<std::uint32_t>& points, LabelCode code, std::int32_t instance) {
     for (std::uint32_t i : points) l.label[i] = code, l.instance[i] = instance;
   };
+  for (const Wall& w : e.walls) mark(w.points, kWall, -1);
   for (const SupportSurface& t : e.tables) mark(t.points, kTable, furniture++);
   for (const SupportSurface& s : e.shelves) mark(s.points, kShelf, furniture++);
   for (const DetectedFront& f : e.fronts) mark(f.points, f.cls == "drawer" ? kDrawer : kCabinet, furniture++);
+  for (const Obstacle& o : e.obstacles) mark(o.points, kObstacle, furniture++);
   for (std::size_t k = 0; k < e.objects.size(); ++k) mark(e.objects[k].points, kObject, std::int32_t(k));
   return l;
 }
 
-// A planar part's mesh: a front's rectangle, or a table's or shelf's outline, triangulated.
-sim::TriangleMesh planarMesh(const nlohmann::json& f) {
+// A part's mesh: a front's rectangle, or a table's or shelf's outline, triangulated; an
+// obstacle's box.
+sim::TriangleMesh furnitureMesh(const nlohmann::json& f) {
+  if (f["class"] == "obstacle") {
+    const detail::ObstacleBox obstacle(f);
+    sim::TriangleMesh box;
+    box.append(sim::makeBox(obstacle.size), obstacle.pose, 0);
+    return box;
+  }
   std::vector<Eigen::Vector3d> outline;
   for (const auto& p : f.contains("front") ? f["front"]["corners"] : f["polygon"]) outline.push_back(vectorFromJson(p));
   return triangulatePolygon(outline);
@@ -163,7 +172,7 @@ sim::TriangleMesh objectMesh(const Cloud& points, const MapParams& params) {
 void writeMeshes(const std::string& dir, const MapResult& r, const MapParams& params) {
   ensureDirectory(dir);
   for (const auto& f : r.map["furniture"])
-    if (f.contains("mesh")) sim::writePlyMesh(dir + "/" + f["id"].get<std::string>() + ".ply", planarMesh(f));
+    sim::writePlyMesh(dir + "/" + f["id"].get<std::string>() + ".ply", furnitureMesh(f));
   for (std::size_t k = 0; k < r.environment.objects.size(); ++k) {
     const Cloud points = pointsOf(r.merged.model.cloud, r.environment.objects[k]);
     sim::writePlyMesh(dir + "/o" + std::to_string(k) + ".ply", objectMesh(points, params));
@@ -173,10 +182,10 @@ void writeMeshes(const std::string& dir, const MapResult& r, const MapParams& pa
 std::string reportOf(const MapResult& r) {
   std::ostringstream md;
   const auto& map = r.map;
-  std::size_t doors = 0, drawers = 0, tables = 0, counters = 0, shelves = 0, observed = 0;
+  std::size_t doors = 0, drawers = 0, tables = 0, counters = 0, shelves = 0, obstacles = 0, observed = 0;
   for (const auto& f : map["furniture"]) {
     const std::string cls = f.value("class", "");
-    doors += cls == "cabinet", drawers += cls == "drawer", shelves += cls == "shelf";
+    doors += cls == "cabinet", drawers += cls == "drawer", shelves += cls == "shelf", obstacles += cls == "obstacle";
     tables += cls == "table" && f.value("kind", "") == "table", counters += cls == "table" && f.value("kind", "") == "counter";
     observed += f.contains("articulation") && f["articulation"].value("observed", false);
   }
@@ -184,6 +193,7 @@ std::string reportOf(const MapResult& r) {
      << map["frame"].get<std::string>() << "`, seed " << map["provenance"]["seed"] << ".\n\n## Found\n\n"
      << "- " << doors << " doors and " << drawers << " drawers (" << observed << " seen opening in the open-state scans)\n"
      << "- " << tables << " tables, " << counters << " counters, " << shelves << " shelves\n"
+     << "- " << obstacles << " obstacles standing on the ground\n"
      << "- " << map["objects"].size() << " objects on tables:";
   for (const auto& o : map["objects"]) md << ' ' << o.value("class", "unknown");
   md << "\n\n## Scans\n\n| scan | state | status | fitness | rmse (mm) |\n|---|---|---|---|---|\n";

@@ -102,6 +102,12 @@ class MapChecker {
       field(f, "plane", where);
       numbers(f["plane"], 4, at(where, "plane"));
     }
+    if (cls == "obstacle") {
+      field(f, "pose", where);
+      pose(f["pose"], at(where, "pose"));
+      field(f, "dimensions", where);
+      numbers(f["dimensions"], 3, at(where, "dimensions"));
+    }
     if (f.contains("articulation")) {
       const std::string a = at(where, "articulation");
       oneOf(f["articulation"], "type", {"revolute", "prismatic"}, a);

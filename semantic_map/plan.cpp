@@ -11,13 +11,14 @@
 #include <Eigen/Geometry>
 #include <zlib.h>
 
-#include "semantic_map/detail/front_geometry.h"
+#include "semantic_map/detail/furniture_geometry.h"
 
 namespace kitchenmap {
 namespace {
 
 using Colour = std::array<std::uint8_t, 3>;
 constexpr Colour kTable{243, 227, 195}, kTableEdge{138, 109, 59}, kShelf{232, 224, 240}, kShelfEdge{107, 91, 149};
+constexpr Colour kObstacle{200, 200, 200}, kObstacleEdge{90, 90, 90};
 constexpr Colour kDoor{214, 39, 40}, kDrawer{31, 119, 180}, kOpening{119, 119, 119}, kObject{44, 160, 44}, kPath{148, 103, 189},
                  kInk{0, 0, 0};
 
@@ -206,6 +207,8 @@ PixelFrame frameOf(const nlohmann::json& map, double scale, Eigen::Vector2d& siz
     for (const auto& p : points(f.value("polygon", nlohmann::json::array()))) add(p);
     if (f.contains("front"))
       for (const auto& c : points(f["front"]["corners"])) add(c);
+    if (f.value("class", "") == "obstacle")
+      for (const auto& c : detail::ObstacleBox(f).footprint()) add(c);
   }
   for (const auto& o : map.value("objects", nlohmann::json::array())) add(vectorFromJson(o.at("centroid")));
   for (const auto& s : map.value("scans", nlohmann::json::array())) add(vectorFromJson(s.at("pose").at("translation")));
@@ -216,6 +219,12 @@ PixelFrame frameOf(const nlohmann::json& map, double scale, Eigen::Vector2d& siz
 }
 
 void drawPlan(const nlohmann::json& map, PlanCanvas& c) {
+  for (const auto& f : map.at("furniture")) {  // obstacles first: what stands on them or in front stays visible
+    if (f.value("class", "") != "obstacle") continue;
+    const std::vector<Eigen::Vector3d> footprint = detail::ObstacleBox(f).footprint();
+    c.polygon(footprint, kObstacle, kObstacleEdge);
+    c.text(footprint[0], "obstacle " + f.at("id").get<std::string>());
+  }
   for (const auto& f : map.at("furniture")) {
     const std::string cls = f.value("class", ""), id = f.at("id").get<std::string>();
     if (f.contains("polygon")) {
@@ -241,7 +250,7 @@ void drawPlan(const nlohmann::json& map, PlanCanvas& c) {
 }
 
 constexpr double kPixelsPerMetre = 150;
-constexpr const char* kLegend = "kitchenmap plan from above: red doors, blue drawers (dashed: how they open), green objects, purple sensor path";
+constexpr const char* kLegend = "kitchenmap plan from above: red doors, blue drawers (dashed: how they open), grey obstacles, green objects, purple sensor path";
 
 }  // namespace
 
@@ -262,7 +271,7 @@ std::string planPng(const nlohmann::json& map) {
   const PixelFrame frame = frameOf(map, kPixelsPerMetre, size);
   RasterCanvas c(frame, int(std::ceil(size.x())), int(std::ceil(size.y())));
   drawPlan(map, c);
-  c.text({frame.lo.x(), frame.top - 12 / kPixelsPerMetre, 0}, "1 M = 150 PX. RED DOORS, BLUE DRAWERS, GREEN OBJECTS, PURPLE SENSOR PATH");
+  c.text({frame.lo.x(), frame.top - 12 / kPixelsPerMetre, 0}, "1 M = 150 PX. RED DOORS, BLUE DRAWERS, GREY OBSTACLES, GREEN OBJECTS, PURPLE SENSOR PATH");
   return c.png();
 }
 

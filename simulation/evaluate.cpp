@@ -201,6 +201,36 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
   return {{"object_recall", share(matched, truth.at("objects").size())}, {"object_class_accuracy", share(correct, matched)}};
 }
 
+// The true obstacles (chairs, table legs) against the map's: a map obstacle hits a true one when
+// its box's centre lies in the true box grown by the margin. Recall counts the true obstacles
+// that the closed-state scans hit often enough; precision all map obstacles.
+nlohmann::json scoreObstacles(const nlohmann::json& truth, const nlohmann::json& furniture, const Eigen::Isometry3d& t,
+                              const EvaluationParams& p) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  std::vector<char> seen, hit;
+  for (const auto& g : truth.value("obstacles", nlohmann::json::array())) {
+    Eigen::AlignedBox3d box(vectorFromJson(g.at("bbox").at("min")), vectorFromJson(g.at("bbox").at("max")));
+    box.extend(box.min() - Eigen::Vector3d::Constant(p.obstacle_margin)).extend(box.max() + Eigen::Vector3d::Constant(p.obstacle_margin));
+    boxes.push_back(box);
+    seen.push_back(g.value("seen_points", 0) >= p.min_obstacle_points);
+    hit.push_back(0);
+  }
+  std::size_t mapped = 0, right = 0;
+  for (const auto& f : furniture) {
+    if (f.value("class", "") != "obstacle" || !f.contains("pose")) continue;
+    ++mapped;
+    const Eigen::Vector3d centre = t * vectorFromJson(f["pose"].at("translation"));
+    bool any = false;
+    for (std::size_t k = 0; k < boxes.size(); ++k)
+      if (boxes[k].contains(centre)) hit[k] = 1, any = true;
+    right += any;
+  }
+  std::size_t seen_count = 0, found = 0;
+  for (std::size_t k = 0; k < boxes.size(); ++k) seen_count += seen[k], found += seen[k] && hit[k];
+  return {{"obstacles_seen", seen_count}, {"obstacles_mapped", mapped}, {"obstacle_recall", share(found, seen_count)},
+          {"obstacle_precision", share(right, mapped)}};
+}
+
 // The map -> world transform that puts the map's first scan (by file name) at its true pose:
 // the map frame of a session without poses is anchored on scan 0 (formats.md section 1).
 std::optional<Eigen::Isometry3d> alignByFirstScan(const nlohmann::json& truth, const nlohmann::json& map, const std::string& map_name) {
@@ -283,6 +313,7 @@ nlohmann::json evaluateMap(const nlohmann::json& truth, const nlohmann::json& ma
       {"corner_error", pairs.empty() ? nlohmann::json(nullptr) : nlohmann::json(corner_error / double(pairs.size()))}};
   scores.update(scoreTables(truth, map["furniture"], t, p));
   scores.update(scoreObjects(truth, objects, t, p));
+  scores.update(scoreObstacles(truth, map["furniture"], t, p));
   scores["scans"] = scoreScans(truth, map, t, map_name);
   const double overall = (scores["front_recall"].get<double>() + scores["front_precision"].get<double>() +
                           scores["door_drawer_accuracy"].get<double>() + scores["table_recall"].get<double>() +

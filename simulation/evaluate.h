@@ -2,9 +2,9 @@
 // Scores a semantic map (or a segments.json, formats.md section 2) against a simulator ground
 // truth (docs/ground_truth.md): fronts matched at in-plane rectangle IoU >= 0.5 (recall over the
 // fronts the scans saw at least half of), door/drawer and articulation accuracy (also over the
-// fronts the session opened), corner error, tables, objects (centroid within 5 cm) and, where the
-// map has scans, the registration error per scan. A map not in the world frame is aligned to it
-// first from its fronts.
+// fronts the session opened), corner error, tables, objects (centroid within 5 cm), obstacles
+// (box centre within the true box) and, where the map has scans, the registration error per
+// scan. A map not in the world frame is aligned to it first from its fronts.
 #include <nlohmann/json.hpp>
 
 namespace kitchenmap::sim {
@@ -17,6 +17,8 @@ struct EvaluationParams {
   double max_table_distance = 0.5;    // m between polygon centroids (horizontal)
   double max_shelf_distance = 0.3;    // m between polygon centroids (horizontal) of a shelf board
   double max_object_distance = 0.05;  // m between centroids
+  double obstacle_margin = 0.10;      // m around a true obstacle's box that a map obstacle's centre may miss it by
+  int min_obstacle_points = 200;      // true obstacles the closed-state scans hit less often do not count against recall
 };
 
 // Returns the scores as one JSON object (see docs/ground_truth.md for the keys).

@@ -37,6 +37,15 @@ nlohmann::json surfaceJson(const Surface& s) {
           {"plane", {0, 0, 1, -s.height}}};
 }
 
+// An obstacle part (a chair, the table's legs): the box around its triangles.
+nlohmann::json obstacleJson(const Kitchen& kitchen, const Part& part) {
+  Eigen::AlignedBox3d box;
+  for (std::size_t f = 0; f < kitchen.mesh.faces.size(); ++f)
+    if (kitchen.mesh.face_part[f] == part.id)
+      for (int k = 0; k < 3; ++k) box.extend(kitchen.mesh.vertices[kitchen.mesh.faces[f][k]]);
+  return {{"part", part.id}, {"name", part.name}, {"bbox", {{"min", vectorToJson(box.min())}, {"max", vectorToJson(box.max())}}}};
+}
+
 nlohmann::json objectJson(const PlacedObject& o) {
   return {{"part", o.part}, {"class", o.cls}, {"pose", poseToJson(o.pose)}, {"on", o.on},
           {"centroid", vectorToJson(o.bbox.center())}, {"bbox", {{"min", vectorToJson(o.bbox.min())}, {"max", vectorToJson(o.bbox.max())}}}};
@@ -86,8 +95,12 @@ std::vector<Eigen::Isometry3d> sensorPath(const Kitchen& kitchen, int views, std
 nlohmann::json groundTruthJson(const Kitchen& kitchen, const std::vector<std::string>& files,
                                const std::vector<Eigen::Isometry3d>& poses, const std::vector<std::string>& states) {
   nlohmann::json parts = nlohmann::json::array(), fronts = nlohmann::json::array(), tables = nlohmann::json::array(),
-                 shelves = nlohmann::json::array(), objects = nlohmann::json::array(), scans = nlohmann::json::array();
-  for (const Part& p : kitchen.parts) parts.push_back({{"id", p.id}, {"kind", p.kind}, {"name", p.name}});
+                 shelves = nlohmann::json::array(), objects = nlohmann::json::array(), scans = nlohmann::json::array(),
+                 obstacles = nlohmann::json::array();
+  for (const Part& p : kitchen.parts) {
+    parts.push_back({{"id", p.id}, {"kind", p.kind}, {"name", p.name}});
+    if (p.kind == "obstacle") obstacles.push_back(obstacleJson(kitchen, p));
+  }
   for (const Front& f : kitchen.fronts) fronts.push_back(frontJson(f));
   for (const Surface& s : kitchen.surfaces) (s.cls == "shelf" ? shelves : tables).push_back(surfaceJson(s));
   for (const PlacedObject& o : kitchen.objects) objects.push_back(objectJson(o));
@@ -97,7 +110,7 @@ nlohmann::json groundTruthJson(const Kitchen& kitchen, const std::vector<std::st
           {"ground_plane", {0, 0, 1, 0}},
           {"room", {{"min", vectorToJson(kitchen.room.min())}, {"max", vectorToJson(kitchen.room.max())}}},
           {"parts", parts}, {"fronts", fronts}, {"tables", tables}, {"shelves", shelves}, {"objects", objects},
-          {"scans", scans}};
+          {"obstacles", obstacles}, {"scans", scans}};
 }
 
 // Which cells (2 cm) of each closed front's rectangle the closed-state scans saw.
@@ -147,6 +160,7 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
   SimulationSummary summary;
   Progress progress("simulate", path.size() * states.size());
   FrontVisibility visibility(states[0]);
+  std::map<int, std::size_t> seen_points;  // closed-state scan points per part
   for (std::size_t s = 0; s < states.size(); ++s) {
     const Raycaster caster(states[s].mesh);
     for (const Eigen::Isometry3d& pose : path) {
@@ -162,7 +176,10 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
       poses.push_back(pose);
       scans.push_back({{"file", files.back()}, {"sensor_pose", params.hide_poses ? nlohmann::json(nullptr) : poseToJson(pose)},
                        {"state", state}, {"labels", scanName(i, ".labels")}});
-      if (s == 0) visibility.add(view, pose);
+      if (s == 0) {
+        visibility.add(view, pose);
+        for (int label : view.labels) ++seen_points[label];
+      }
       summary.points += view.cloud.size();
       progress.advance();
     }
@@ -174,6 +191,7 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
   if (states.size() > 1)
     for (std::size_t f = 0; f < states[1].fronts.size(); ++f) truth["fronts"][f]["open_in_state_open"] = states[1].fronts[f].open;
   for (std::size_t f = 0; f < states[0].fronts.size(); ++f) truth["fronts"][f]["visible_share"] = visibility.share(f);
+  for (auto& o : truth["obstacles"]) o["seen_points"] = seen_points[o["part"].get<int>()];
   writeFileAtomically((fs::path(out_dir) / "ground_truth.json").string(), [&](std::ostream& o) { o << truth.dump(1) << '\n'; });
   writeFileAtomically((fs::path(out_dir) / "session.json").string(), [&](std::ostream& o) { o << session.dump(2) << '\n'; });
   summary.views = files.size();

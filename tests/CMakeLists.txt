@@ -53,7 +53,7 @@ add_executable(test_semantic_map semantic_map/test_map_reader.cpp)
 target_link_libraries(test_semantic_map PRIVATE kitchenmap_test_support kitchenmap_semantic_map GTest::gtest_main)
 gtest_discover_tests(test_semantic_map DISCOVERY_TIMEOUT 60)
 
-add_executable(test_segmentation segmentation/test_concave_outline.cpp segmentation/test_fronts.cpp segmentation/test_segmentation.cpp
+add_executable(test_segmentation segmentation/test_concave_outline.cpp segmentation/test_fronts.cpp segmentation/test_obstacles.cpp segmentation/test_segmentation.cpp
   segmentation/test_tabletop_objects.cpp)
 target_link_libraries(test_segmentation PRIVATE kitchenmap_test_support kitchenmap_semantic_map kitchenmap_registration
   kitchenmap_simulation GTest::gtest_main)

@@ -293,6 +293,12 @@ TEST(Cli, MapTheDemoSessionIntoEveryExport) {
     }
   }
   for (const auto& object : map["objects"]) EXPECT_TRUE(std::filesystem::exists(d.file("maps/demo/" + object["mesh"].get<std::string>())));
+  // The chairs and the table's legs are among the obstacles (the demo's fronts are another matter:
+  // 3 coarse camera views).
+  const Outcome scored = run("evaluate --json " + test::projectData("demo_session/ground_truth.json") + " " +
+                             d.file("maps/demo/semantic_map.json"));
+  ASSERT_EQ(scored.exit_code, 0) << scored.err;
+  EXPECT_EQ(nlohmann::json::parse(scored.out)["obstacle_recall"], 1.0) << scored.out;
   // The planners' own tools read the exports (Debian's liburdfdom-tools and octomap-tools).
   EXPECT_TRUE(toolAccepts("check_urdf " + d.file("maps/demo/kitchen.urdf")));
   EXPECT_TRUE(toolAccepts("convert_octree " + d.file("maps/demo/obstacles.bt") + " " + d.file("obstacles.ot")));

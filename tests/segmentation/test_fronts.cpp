@@ -1,5 +1,5 @@
-// Line segments on known edges, and fronts with their motion on a simulated kitchen scored by the
-// simulator's own scorer against its ground truth.
+// Line segments on known edges, and fronts with their motion (and the obstacles around them) on a
+// simulated kitchen scored by the simulator's own scorer against its ground truth.
 #include <algorithm>
 
 #include <gtest/gtest.h>
@@ -67,7 +67,7 @@ TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
   const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
                                            box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
                                            box(0.94, 0.34, 1.06, 0.36)});
-  std::vector<DetectedFront> fronts = findFronts(cloud, FrontParams{});
+  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
   std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
     return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
   });
@@ -113,6 +113,9 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
   EXPECT_EQ(scores["opened_matched"].get<int>(), 4) << scores.dump();
   EXPECT_EQ(scores["opened_articulation_accuracy"].get<double>(), 1.0) << scores.dump();
   EXPECT_LT(scores["table_height_error"].get<double>(), 0.01) << scores.dump();
+  // The chairs and the table's legs are obstacles, nothing else is.
+  EXPECT_EQ(scores["obstacle_recall"].get<double>(), 1.0) << scores.dump();
+  EXPECT_EQ(scores["obstacle_precision"].get<double>(), 1.0) << scores.dump();
   // The carcasses stand 58 cm deep plus the 19 mm fronts against the back wall.
   for (const DetectedFront& f : m.fronts) {
     if (f.depth && f.corners[0].z() < 1.0) {

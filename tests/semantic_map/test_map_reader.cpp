@@ -10,7 +10,7 @@
 namespace kitchenmap {
 namespace {
 
-// A small environment: one table, one drawer with its motion, one object on the table.
+// A small environment: one table, one drawer with its motion, an obstacle, one object on the table.
 nlohmann::json smallMap() {
   EnvironmentModel m;
   m.ground = Eigen::Vector4d(0, 0, 1, 0);
@@ -25,6 +25,11 @@ nlohmann::json smallMap() {
   drawer.cls = "drawer";
   m.fronts.push_back(drawer);
   m.articulations.push_back(impliedArticulation(drawer, ArticulationParams{}));
+  Obstacle chair;
+  chair.pose.translation() = Eigen::Vector3d(1.5, 1.5, 0.45);
+  chair.dimensions = Eigen::Vector3d(0.45, 0.9, 0.4);
+  chair.bbox = Eigen::AlignedBox3d(Eigen::Vector3d(1.3, 1.3, 0), Eigen::Vector3d(1.7, 1.7, 0.9));
+  m.obstacles.push_back(chair);
   ObjectCandidate cup;
   cup.centroid = Eigen::Vector3d(0.5, 0.5, 0.8);
   cup.bbox = Eigen::AlignedBox3d(Eigen::Vector3d(0.46, 0.46, 0.75), Eigen::Vector3d(0.54, 0.54, 0.85));
@@ -65,6 +70,9 @@ TEST(MapReader, MalformedMapsAreRejectedSayingWhere) {
   m = smallMap();
   m["furniture"][0].erase("polygon");
   rejects(m, "furniture[0].polygon");
+  m = smallMap();
+  m["furniture"][2].erase("dimensions");
+  rejects(m, "furniture[2].dimensions");
   m = smallMap();
   m["objects"][0]["confidence"] = 2.0;
   rejects(m, "objects[0].confidence");
