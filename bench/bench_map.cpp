@@ -2,13 +2,14 @@
 // and the scores of `kitchenmap evaluate`.
 //
 //   build/bench/bench_map [--scans 4,8,16,32] [--columns 448] [--rows 336] [--hide-poses 0|1] [--threads 2]
-//                         [--mesh-dir DIR] [--seed N]
+//                         [--mesh-dir DIR] [--seed N] [--open 0|1]
 //
 // Each session: the procedural kitchen of seed 1 seen by the RGB-D camera (448 x 336, about 150k
 // points a scan) from N poses along the row. Each size runs in a child process so that its peak
 // memory (maximum resident set) is its own; the default classifier of data/ labels the objects.
 // --mesh-dir: DIR/<class>/ meshes stand in for half of the simulator's objects (plain closed
-// cylinders and boxes otherwise); --seed: another kitchen.
+// cylinders and boxes otherwise); --seed: another kitchen; --open 1: the same path again with
+// fronts 0 and 2 opened (state `open`), so that the map tells how they move.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -31,7 +32,7 @@ namespace fs = std::filesystem;
 struct Options {
   std::vector<int> sizes = {4, 8, 16, 32};
   int columns = 448, rows = 336, threads = 2;
-  bool hide_poses = false;
+  bool hide_poses = false, open = false;
   std::string mesh_dir;
   unsigned seed = 1;
 };
@@ -46,6 +47,7 @@ void runOne(int views, const Options& o, const std::string& dir) {
   sim.sensor.rows = rows;
   sim.views = views;
   sim.hide_poses = hide_poses;
+  if (o.open) sim.kitchen.open_fronts = {0, 2};
   const sim::SimulationSummary simulated = sim::simulateSession(sim, dir);
   MapParams params;
   params.threads = threads;
@@ -62,10 +64,12 @@ void runOne(int views, const Options& o, const std::string& dir) {
     if (scan.contains("translation_mm") && scan["translation_mm"].is_number())
       worst_translation = std::max(worst_translation, scan["translation_mm"].get<double>());
   std::printf("  %2d scans %7.0fk points/scan  %6.1f s (%.2f s/scan)  peak %5.0f MB  left out %zu  worst scan %.0f mm  "
-              "fronts recall %.2f precision %.2f  tables %.2f (height error %.1f mm)  objects recall %.2f class %.2f\n",
+              "fronts recall %.2f precision %.2f  opened %.0f (articulation %.2f)  tables %.2f (height error %.1f mm)  "
+              "objects recall %.2f class %.2f  obstacles recall %.2f precision %.2f\n",
               views, double(simulated.points) / views / 1000, seconds, seconds / views, usage.ru_maxrss / 1024.0, r.left_out.size(),
-              worst_translation, figure("front_recall"), figure("front_precision"), figure("table_recall"),
-              1000 * figure("table_height_error"), figure("object_recall"), figure("object_class_accuracy"));
+              worst_translation, figure("front_recall"), figure("front_precision"), figure("opened_matched"),
+              figure("opened_articulation_accuracy"), figure("table_recall"), 1000 * figure("table_height_error"),
+              figure("object_recall"), figure("object_class_accuracy"), figure("obstacle_recall"), figure("obstacle_precision"));
   std::fflush(stdout);
 }
 
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--rows")) o.rows = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--threads")) o.threads = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--hide-poses")) o.hide_poses = std::atoi(argv[i + 1]) != 0;
+    if (!std::strcmp(argv[i], "--open")) o.open = std::atoi(argv[i + 1]) != 0;
     if (!std::strcmp(argv[i], "--mesh-dir")) o.mesh_dir = argv[i + 1];
     if (!std::strcmp(argv[i], "--seed")) o.seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
     if (!std::strcmp(argv[i], "--scans")) {
@@ -86,8 +91,9 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');) o.sizes.push_back(std::atoi(item.c_str()));
     }
   }
-  std::printf("kitchenmap map on simulated sessions (%dx%d camera, poses %s, kitchen seed %u%s%s), %d threads\n", o.columns, o.rows,
-              o.hide_poses ? "hidden" : "known", o.seed, o.mesh_dir.empty() ? "" : ", objects also from ", o.mesh_dir.c_str(), o.threads);
+  std::printf("kitchenmap map on simulated sessions (%dx%d camera, poses %s, kitchen seed %u%s%s%s), %d threads\n", o.columns,
+              o.rows, o.hide_poses ? "hidden" : "known", o.seed, o.mesh_dir.empty() ? "" : ", objects also from ", o.mesh_dir.c_str(),
+              o.open ? ", closed and open states" : "", o.threads);
   std::fflush(stdout);
   for (int views : o.sizes) {
     const std::string dir = (fs::temp_directory_path() / ("kitchenmap_bench_map_" + std::to_string(views))).string();

@@ -53,9 +53,10 @@ EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& p
     fronts.seed = fronts.lines.seed = fronts.gap_lines.seed = params.seed;
     const std::vector<PlanePiece> vertical = findVerticalPieces(cloud, fronts);
     m.fronts = findFronts(cloud, vertical, fronts);
+    m.walls = findWalls(cloud, vertical, m.fronts, m.up, params.walls);
+    dropFrontsOnWalls(m.fronts, m.walls, m.up, params.walls);
     m.articulations = articulationsOf(cloud, m.fronts, open, params.articulation);
     markCounters(m.tables, m.fronts, m.up);
-    m.walls = findWalls(cloud, vertical, m.fronts, m.up, params.walls);
   }
   const std::vector<char> at_walls = pointsAtWalls(cloud, m.walls, m.up, params.walls);
   m.objects = findObjectsOn(cloud, m.tables, params.objects, params.threads, at_walls);

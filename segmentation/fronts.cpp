@@ -36,16 +36,18 @@ std::vector<Eigen::Vector3d> wallDirections(const Cloud& cloud, const Eigen::Vec
   const double total = std::accumulate(histogram.begin(), histogram.end(), 0.0);
   std::vector<Eigen::Vector3d> directions;
   std::vector<bool> taken(kBins, false);
+  // Each bin's mass with its two neighbours on each side (angles wrap at 180 degrees).
+  std::vector<double> mass(kBins, 0);
+  for (int b = 0; b < kBins; ++b)
+    for (int k = -2; k <= 2; ++k) mass[b] += histogram[(b + k + kBins) % kBins];
+  const auto peak = [&](int b) { return mass[b] >= mass[(b + 1) % kBins] && mass[b] >= mass[(b + kBins - 1) % kBins]; };
   while (directions.size() < count) {
-    // The densest free bin with its two neighbours on each side (angles wrap at 180 degrees).
+    // The densest free bin that is a peak of its own: the tail of a noisy wall's normals beside a
+    // direction already taken is none.
     int best = -1;
     double best_mass = 0;
-    for (int b = 0; b < kBins; ++b) {
-      if (taken[b]) continue;
-      double mass = 0;
-      for (int k = -2; k <= 2; ++k) mass += histogram[(b + k + kBins) % kBins];
-      if (mass > best_mass) best_mass = mass, best = b;
-    }
+    for (int b = 0; b < kBins; ++b)
+      if (!taken[b] && peak(b) && mass[b] > best_mass) best_mass = mass[b], best = b;
     if (best < 0 || best_mass < 0.05 * total) break;
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     for (int k = -2; k <= 2; ++k) {

@@ -23,7 +23,7 @@ struct ObstacleParams {
   double max_ground_gap = 0.50;    // metres: an obstacle's lowest point is at most this high (it stands on the
                                    // ground; its lower part may be hidden, a chair's legs under its seat)
   double cluster_distance = 0.05;  // metres: points closer than this belong to one obstacle
-  std::size_t min_points = 50;
+  std::size_t min_points = 300;    // fewer points are noise (at 5 mm voxels, one face of 8 x 10 cm)
   double margin = 0.05;            // metres around a piece of furniture's body that still belong to it
   double default_depth = 0.60;     // metres behind a front whose wall was not seen (a base cabinet's depth)
   double low_front = 0.30;         // metres: a front whose bottom is this close to the ground has a plinth under it

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "core/statistics.h"
@@ -17,6 +18,7 @@ Eigen::Vector3d position(const Cloud& cloud, std::uint32_t i) { return cloud[i].
 struct PlaneGroup {
   Eigen::Vector4d plane;
   double from, to;  // along up x normal
+  double band;      // the widest band of its pieces
   std::vector<std::uint32_t> points;
 };
 
@@ -41,8 +43,9 @@ std::vector<PlaneGroup> groupByPlane(const std::vector<PlanePiece>& vertical, co
     }
     const Eigen::Vector3d normal = (group ? group->plane : piece.plane).head<3>();
     const auto [from, to] = outlineAlong(piece, up.cross(normal).normalized());
-    if (!group) group = &groups.emplace_back(PlaneGroup{piece.plane, from, to, {}});
+    if (!group) group = &groups.emplace_back(PlaneGroup{piece.plane, from, to, piece.band, {}});
     group->from = std::min(group->from, from), group->to = std::max(group->to, to);
+    group->band = std::max(group->band, piece.band);
     for (std::uint32_t i : piece.points)
       if (!on_front[i]) group->points.push_back(i);
   }
@@ -61,20 +64,11 @@ std::pair<double, double> extentAlong(const Cloud& cloud, const std::vector<std:
 // The unit direction along the wall, horizontal.
 Eigen::Vector3d alongWall(const Wall& wall, const Eigen::Vector3d& up) { return up.cross(wall.plane.head<3>()).normalized(); }
 
-// Whether the group's plane, turned to face into the room as `inward`, bounds the model: almost
-// none of the points along the group's extent lie behind it.
-bool bounds(const Cloud& cloud, const Eigen::Vector4d& inward, const Eigen::Vector3d& up, const PlaneGroup& g,
-            const WallParams& params) {
-  const Eigen::Vector3d along = up.cross(g.plane.head<3>()).normalized();  // as the group's extent was measured
-  std::size_t beside = 0, behind = 0;
-  for (const Point& q : cloud) {
-    const Eigen::Vector3d p = q.getVector3fMap().cast<double>();
-    const double a = along.dot(p);
-    if (a < g.from || a > g.to) continue;
-    ++beside;
-    behind += inward.head<3>().dot(p) + inward[3] < -params.behind_depth;
-  }
-  return beside > 0 && double(behind) <= params.max_behind_share * double(beside);
+// Whether the plane (normal into the room) bounds the model: almost none of its points lie behind it.
+bool bounds(const Cloud& cloud, const Eigen::Vector4d& inward, const WallParams& params) {
+  std::size_t behind = 0;
+  for (const Point& q : cloud) behind += inward.head<3>().dot(q.getVector3fMap().cast<double>()) + inward[3] < -params.behind_depth;
+  return double(behind) <= params.max_behind_share * double(cloud.size());
 }
 
 }  // namespace
@@ -93,15 +87,43 @@ std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& v
     Wall w;
     w.plane = g.plane.head<3>().dot(centre) + g.plane[3] < 0 ? Eigen::Vector4d(-g.plane) : g.plane;
     const auto [bottom, top] = extentAlong(cloud, g.points, up, 0.02);  // a few stray points do not make a wall
-    const bool tall = top - bottom >= params.min_height;
-    if (!tall && !(top - bottom >= params.min_bounding_height && bounds(cloud, w.plane, up, g, params))) continue;
+    const bool tall = top - bottom >= params.min_height && g.to - g.from >= params.min_width;
+    if (!tall && !(top - bottom >= params.min_bounding_height && bounds(cloud, w.plane, params))) continue;
     std::sort(g.points.begin(), g.points.end());
     g.points.erase(std::unique(g.points.begin(), g.points.end()), g.points.end());
     w.points = std::move(g.points);
-    std::tie(w.from, w.to) = extentAlong(cloud, w.points, alongWall(w, up), 0.0);
+    w.band = std::max(params.band, 2 * g.band);
+    // Along the pieces' outlines (false fronts on the wall included); `along` turns with the normal.
+    const bool turned = w.plane.head<3>().dot(g.plane.head<3>()) < 0;
+    w.from = turned ? -g.to : g.from, w.to = turned ? -g.from : g.to;
     walls.push_back(std::move(w));
   }
   return walls;
+}
+
+void dropFrontsOnWalls(std::vector<DetectedFront>& fronts, std::vector<Wall>& walls, const Eigen::Vector3d& up,
+                       const WallParams& params) {
+  const auto wallUnder = [&](const DetectedFront& f) -> Wall* {
+    const Eigen::Vector3d centre = (f.corners[0] + f.corners[2]) / 2;
+    for (Wall& w : walls) {
+      // The centre alone: a front across the wall's plane would stand in the wall.
+      const double along = alongWall(w, up).dot(centre);
+      if (std::abs(w.plane.head<3>().dot(centre) + w.plane[3]) <= w.band && along >= w.from && along <= w.to) return &w;
+    }
+    return nullptr;
+  };
+  std::vector<DetectedFront> kept;
+  for (DetectedFront& f : fronts) {
+    Wall* wall = wallUnder(f);
+    if (!wall) {
+      kept.push_back(std::move(f));
+      continue;
+    }
+    std::vector<std::uint32_t> joined;
+    std::set_union(wall->points.begin(), wall->points.end(), f.points.begin(), f.points.end(), std::back_inserter(joined));
+    wall->points = std::move(joined);
+  }
+  fronts = std::move(kept);
 }
 
 std::vector<char> pointsAtWalls(const Cloud& cloud, const std::vector<Wall>& walls, const Eigen::Vector3d& up,
@@ -113,7 +135,7 @@ std::vector<char> pointsAtWalls(const Cloud& cloud, const std::vector<Wall>& wal
       const Eigen::Vector3d p = position(cloud, i);
       const double a = along.dot(p);
       const double d = w.plane.head<3>().dot(p) + w.plane[3];
-      if (d <= params.band && d >= -params.behind_depth && a >= w.from - params.band && a <= w.to + params.band) at[i] = 1;
+      if (d <= w.band && d >= -params.behind_depth && a >= w.from - w.band && a <= w.to + w.band) at[i] = 1;
     }
     for (std::uint32_t i : w.points) at[i] = 1;
   }
