@@ -95,8 +95,14 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
                      std::vector<Eigen::Isometry3d>& poses, std::vector<PoseGraphEdge>& edges) {
   std::optional<Eigen::Isometry3d> estimate;
   std::vector<Attempt> attempts = registerAgainstNeighbours(session, i, prepared, merged, poses, params, estimate);
-  if (estimate) {
-    const std::vector<Attempt> loops = closeLoops(i, prepared, merged, poses, params, *estimate);
+  const auto& sensor_pose = session.scans[i].sensor_pose;
+  if (estimate || sensor_pose) {
+    // Without an estimate yet, the scans beyond the neighbours are sought from the sensor pose:
+    // a second pass (the open state) starts again where the path began, far from its predecessors.
+    const bool placed = estimate.has_value();
+    const std::vector<Attempt> loops = closeLoops(i, prepared, merged, poses, params, placed ? *estimate : *sensor_pose);
+    for (const Attempt& a : loops)
+      if (!estimate && isOk(a.result)) estimate = poses[a.neighbour] * Eigen::Isometry3d(a.result.transform);
     attempts.insert(attempts.end(), loops.begin(), loops.end());
   }
   MergedScan m;
@@ -113,7 +119,6 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
     m.fitness = best->result.fitness;
     m.rmse = best->result.rmse;
   }
-  const auto& sensor_pose = session.scans[i].sensor_pose;
   poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
   return m;
 }

@@ -129,12 +129,14 @@ TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
   EXPECT_TRUE(poses["scans"][1]["pose"].contains("quaternion_xyzw"));
 }
 
-// A small simulated session of three views along the cabinet row.
-void simulateThreeViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts) {
+// A small simulated session of `views` views along the cabinet row (again with `open_fronts`
+// opened, when any).
+void simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts,
+                   int views = 3) {
   sim::SimulationParams simulation;
   simulation.sensor.columns = columns;
   simulation.sensor.rows = rows;
-  simulation.views = 3;
+  simulation.views = views;
   simulation.hide_poses = hide_poses;
   simulation.kitchen.open_fronts = std::move(open_fronts);
   sim::simulateSession(simulation, dir.path());
@@ -142,7 +144,7 @@ void simulateThreeViews(const test::ScratchDir& dir, int columns, int rows, bool
 
 TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   test::ScratchDir dir;
-  simulateThreeViews(dir, 320, 240, true, {});
+  simulateViews(dir, 320, 240, true, {});
   const Session session = readSession(dir.path());
   const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
   const MergeResult r = mergeSession(session, MergeParams{});
@@ -157,9 +159,23 @@ TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   }
 }
 
+TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {
+  // The first open-state scan's predecessors are the last closed ones, at the far end of the row:
+  // it is registered from its sensor pose against the closed scans it overlaps.
+  test::ScratchDir dir;
+  simulateViews(dir, 160, 120, false, {0}, 8);
+  const MergeResult r = mergeSession(readSession(dir.path()), MergeParams{});
+  ASSERT_EQ(r.scans.size(), 16u);
+  for (const MergedScan& s : r.scans) {
+    EXPECT_EQ(s.status, RegistrationStatus::Ok) << s.entry.file;
+    EXPECT_LT((s.pose.translation() - s.entry.sensor_pose->translation()).norm(), 0.10) << s.entry.file;  // 2 prior sigmas
+  }
+  EXPECT_TRUE(r.open_model.has_value());
+}
+
 TEST(Merge, TrustedPosesFuseEachFrontStateIntoItsOwnModel) {
   test::ScratchDir dir;
-  simulateThreeViews(dir, 160, 120, false, {0});
+  simulateViews(dir, 160, 120, false, {0});
   const Session session = readSession(dir.path());
   MergeParams params;
   params.trust_poses = true;
