@@ -18,7 +18,7 @@ double distanceOutside(const std::vector<Eigen::Vector3d>& outline, const Eigen:
   if (insideOutline(outline, up, p)) return 0;
   const auto flat = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return v - up * up.dot(v); };
   const Eigen::Vector3d q = flat(p);
-  double best = 1e300;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < outline.size(); ++k) {
     const Eigen::Vector3d a = flat(outline[k]), b = flat(outline[(k + 1) % outline.size()]);
     const double t = std::clamp((q - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-12), 0.0, 1.0);
