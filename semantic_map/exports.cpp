@@ -31,6 +31,13 @@ void linkWithBox(std::ostringstream& u, const std::string& name, const Eigen::Ve
     << "</collision>\n  </link>\n";
 }
 
+// A joint that fixes link `name` to the world at `at`, turned by `rpy`.
+void fixedToWorld(std::ostringstream& u, const std::string& name, const Eigen::Vector3d& at,
+                  const Eigen::Vector3d& rpy = Eigen::Vector3d::Zero()) {
+  u << "  <joint name=\"" << name << "_fixed\" type=\"fixed\"><parent link=\"world\"/><child link=\"" << name
+    << "\"/><origin xyz=\"" << xyz(at) << "\" rpy=\"" << xyz(rpy) << "\"/></joint>\n";
+}
+
 }  // namespace
 
 namespace {
@@ -75,15 +82,12 @@ std::string kitchenUrdf(const nlohmann::json& map) {
       linkWithBox(u, id, {std::max(box.sizes().x(), 0.01), std::max(box.sizes().y(), 0.01), thickness});
       Eigen::Vector3d at = box.center();
       at.z() -= thickness / 2;
-      u << "  <joint name=\"" << id << "_fixed\" type=\"fixed\"><parent link=\"world\"/><child link=\"" << id
-        << "\"/><origin xyz=\"" << xyz(at) << "\"/></joint>\n";
+      fixedToWorld(u, id, at);
     }
     if (cls == "obstacle") {
       const detail::ObstacleBox box(f);
       linkWithBox(u, id, box.size.cwiseMax(0.01));
-      u << "  <joint name=\"" << id << "_fixed\" type=\"fixed\"><parent link=\"world\"/><child link=\"" << id
-        << "\"/><origin xyz=\"" << xyz(box.pose.translation()) << "\" rpy=\"" << xyz(detail::urdfRpy(box.pose.linear()))
-        << "\"/></joint>\n";
+      fixedToWorld(u, id, box.pose.translation(), detail::urdfRpy(box.pose.linear()));
     }
     if (!f.contains("front") || !f.contains("articulation")) continue;
     const detail::FrontGeometry g(f);
