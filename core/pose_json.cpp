@@ -47,4 +47,8 @@ nlohmann::json poseToJson(const Eigen::Isometry3d& pose) {
 
 nlohmann::json vectorToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+nlohmann::json boxToJson(const Eigen::AlignedBox3d& box) {
+  return {{"min", vectorToJson(box.min())}, {"max", vectorToJson(box.max())}};
+}
+
 }  // namespace kitchenmap

@@ -1,6 +1,7 @@
 #pragma once
 // Poses as the interchange formats write them: {"translation": [x, y, z],
-// "quaternion_xyzw": [x, y, z, w]}, mapping child-frame points into the parent frame.
+// "quaternion_xyzw": [x, y, z, w]}, mapping child-frame points into the parent frame; vectors
+// and boxes likewise.
 #include <string>
 
 #include <Eigen/Geometry>
@@ -16,5 +17,8 @@ nlohmann::json poseToJson(const Eigen::Isometry3d& pose);
 nlohmann::json vectorToJson(const Eigen::Vector3d& v);
 // [x, y, z] -> vector; InputError (naming `where`) unless three finite numbers.
 Eigen::Vector3d vectorFromJson(const nlohmann::json& j, const std::string& where = "vector");
+
+// {"min": [x, y, z], "max": [x, y, z]}.
+nlohmann::json boxToJson(const Eigen::AlignedBox3d& box);
 
 }  // namespace kitchenmap

@@ -17,8 +17,6 @@ std::string utcNow() {
 
 nlohmann::json planeJson(const Eigen::Vector4d& p) { return {p[0], p[1], p[2], p[3]}; }
 
-nlohmann::json boxJson(const Eigen::AlignedBox3d& b) { return {{"min", vectorToJson(b.min())}, {"max", vectorToJson(b.max())}}; }
-
 nlohmann::json surfaceJson(const SupportSurface& s, const std::string& id, bool shelf) {
   nlohmann::json polygon = nlohmann::json::array();
   // The top's concave hull where there is one, as the paper describes it.
@@ -61,7 +59,7 @@ nlohmann::json frontJson(const DetectedFront& f, const Articulation& articulatio
 
 nlohmann::json obstacleJson(const Obstacle& o, const std::string& id) {
   return {{"id", id}, {"class", "obstacle"}, {"pose", poseToJson(o.pose)},
-          {"dimensions", vectorToJson(o.dimensions)}, {"bbox", boxJson(o.bbox)}, {"points", o.points.size()}};
+          {"dimensions", vectorToJson(o.dimensions)}, {"bbox", boxToJson(o.bbox)}, {"points", o.points.size()}};
 }
 
 // The region's main axes: along its largest wall and across it, horizontal (else along the first
@@ -84,7 +82,7 @@ nlohmann::json objectJson(const ObjectCandidate& c, std::size_t k, const std::ve
   const Eigen::Vector3d up = tables[c.surface].plane.head<3>();
   pose.translation() = c.centroid - up * (up.dot(c.centroid) + tables[c.surface].plane[3]);
   return {{"id", "o" + std::to_string(k)}, {"class", "unknown"}, {"confidence", 0.0},
-          {"ranking", nlohmann::json::array()}, {"centroid", vectorToJson(c.centroid)}, {"bbox", boxJson(c.bbox)},
+          {"ranking", nlohmann::json::array()}, {"centroid", vectorToJson(c.centroid)}, {"bbox", boxToJson(c.bbox)},
           {"pose", poseToJson(pose)}, {"on", "f" + std::to_string(c.surface)}, {"points", c.points.size()}};
 }
 
@@ -106,7 +104,7 @@ nlohmann::json environmentDocument(const EnvironmentModel& m, const MapProvenanc
     objects.push_back(objectJson(m.objects[k], k, m.tables));
     object_ids.push_back(objects.back()["id"]);
   }
-  const nlohmann::json region = {{"id", "r0"}, {"class", "kitchen"}, {"bbox", boxJson(m.bounds)}, {"axes", regionAxes(m)},
+  const nlohmann::json region = {{"id", "r0"}, {"class", "kitchen"}, {"bbox", boxToJson(m.bounds)}, {"axes", regionAxes(m)},
                                  {"gateways", nlohmann::json::array()}, {"furniture", furniture_ids}, {"objects", object_ids}};
   return {{"format", "kitchenmap-semantic-map/1"}, {"units", "m"}, {"frame", "world"},
           {"provenance", {{"version", KITCHENMAP_VERSION}, {"created", utcNow()}, {"seed", provenance.seed},

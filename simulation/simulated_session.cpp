@@ -43,12 +43,12 @@ nlohmann::json obstacleJson(const Kitchen& kitchen, const Part& part) {
   for (std::size_t f = 0; f < kitchen.mesh.faces.size(); ++f)
     if (kitchen.mesh.face_part[f] == part.id)
       for (int k = 0; k < 3; ++k) box.extend(kitchen.mesh.vertices[kitchen.mesh.faces[f][k]]);
-  return {{"part", part.id}, {"name", part.name}, {"bbox", {{"min", vectorToJson(box.min())}, {"max", vectorToJson(box.max())}}}};
+  return {{"part", part.id}, {"name", part.name}, {"bbox", boxToJson(box)}};
 }
 
 nlohmann::json objectJson(const PlacedObject& o) {
   return {{"part", o.part}, {"class", o.cls}, {"pose", poseToJson(o.pose)}, {"on", o.on},
-          {"centroid", vectorToJson(o.bbox.center())}, {"bbox", {{"min", vectorToJson(o.bbox.min())}, {"max", vectorToJson(o.bbox.max())}}}};
+          {"centroid", vectorToJson(o.bbox.center())}, {"bbox", boxToJson(o.bbox)}};
 }
 
 std::string scanName(std::size_t i, const char* extension) {
@@ -108,7 +108,7 @@ nlohmann::json groundTruthJson(const Kitchen& kitchen, const std::vector<std::st
     scans.push_back({{"file", files[i]}, {"pose", poseToJson(poses[i])}, {"state", states[i]}});
   return {{"format", "kitchenmap-ground-truth/1"}, {"units", "m"}, {"frame", "world"},
           {"ground_plane", {0, 0, 1, 0}},
-          {"room", {{"min", vectorToJson(kitchen.room.min())}, {"max", vectorToJson(kitchen.room.max())}}},
+          {"room", boxToJson(kitchen.room)},
           {"parts", parts}, {"fronts", fronts}, {"tables", tables}, {"shelves", shelves}, {"objects", objects},
           {"obstacles", obstacles}, {"scans", scans}};
 }
