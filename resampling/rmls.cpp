@@ -53,7 +53,7 @@ struct Settings {  // the parameters in normalised units
   double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
   std::size_t min_support;
   int robust_iterations;
-  double clean_outside_share;
+  double tukey_cutoff, clean_outside_share, consistency;
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
@@ -70,34 +70,41 @@ struct Projection {
 
 // The weighted polynomial of heights over the plane, evaluated with its gradient at (u0, v0).
 struct HeightFit {
+  bool ok = false;
   double height = 0, du = 0, dv = 0;
+  double spread = 0;  // standard error of `height` per unit of noise: sqrt(x0' A^-1 B A^-1 x0)
+  double scale = 0;   // robust spread of the residuals (1.4826 x their median absolute value)
 };
 
 // Weighted least squares of w over the polynomial basis of (u, v), made robust by iteratively
 // reweighting with Tukey's biweight on the residuals (scale from their median absolute
 // deviation): points of an outlier cluster that lie within the plane's inlier band still lose
-// their pull, while noise on the surface keeps nearly full weight.
+// their pull, while noise on the surface keeps most of its weight.
 class HeightPolynomial {
  public:
-  HeightPolynomial(int order, double scale) : terms_(order == 2 ? 6 : order == 1 ? 3 : 1), scale_(scale) {}
+  HeightPolynomial(int order, double scale, double cutoff_in_sigmas)
+      : terms_(order == 2 ? 6 : order == 1 ? 3 : 1), scale_(scale), cutoff_(cutoff_in_sigmas) {}
 
   HeightFit fit(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int robust_iterations, double u0,
                 double v0) {
     robust_.assign(w.begin(), w.end());
     Eigen::VectorXd c = solve(uvw, robust_);
     for (int it = 0; it < robust_iterations && c.allFinite(); ++it) {
-      residuals_.resize(uvw.size());
-      for (std::size_t j = 0; j < uvw.size(); ++j) residuals_[j] = std::abs(uvw[j].z() - evaluate(c, uvw[j].x(), uvw[j].y()).height);
-      const double sigma = 1.4826 * median(residuals_);
+      const double sigma = residualScale(uvw, c);
       if (!(sigma > 0)) break;
-      const double cutoff = 4.685 * sigma;
+      const double cutoff = cutoff_ * sigma;
       for (std::size_t j = 0; j < uvw.size(); ++j) {
         const double x = residuals_[j] / cutoff;
         robust_[j] = x < 1 ? w[j] * (1 - x * x) * (1 - x * x) : 0.0;
       }
       c = solve(uvw, robust_);
     }
-    return c.allFinite() ? evaluate(c, u0, v0) : HeightFit{};
+    if (!c.allFinite()) return {};
+    HeightFit f = evaluate(c, u0, v0);
+    f.spread = spreadAt(uvw, u0, v0);
+    f.scale = residualScale(uvw, c);
+    f.ok = std::isfinite(f.spread);
+    return f;
   }
 
  private:
@@ -110,16 +117,36 @@ class HeightPolynomial {
     if (terms_ == 6) row_[3] = u * u, row_[4] = u * v, row_[5] = v * v;
   }
 
-  // Fixed-size 6x6 normal equations (unused terms stay zero), solved over the used block.
+  // Fixed-size 6x6 normal equations A c = b (unused terms stay zero), solved over the used block.
   Eigen::VectorXd solve(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w) {
-    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+    ata_.setZero();
     Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
     for (std::size_t j = 0; j < uvw.size(); ++j) {
       basis(uvw[j].x(), uvw[j].y());
-      ata.noalias() += w[j] * row_ * row_.transpose();
+      ata_.noalias() += w[j] * row_ * row_.transpose();
       atb.noalias() += w[j] * uvw[j].z() * row_;
     }
-    return ata.topLeftCorner(terms_, terms_).ldlt().solve(atb.head(terms_));
+    return ata_.topLeftCorner(terms_, terms_).ldlt().solve(atb.head(terms_));
+  }
+
+  // 1.4826 x the median absolute residual of coefficients c; the residuals stay in residuals_.
+  double residualScale(const std::vector<Eigen::Vector3d>& uvw, const Eigen::VectorXd& c) {
+    residuals_.resize(uvw.size());
+    for (std::size_t j = 0; j < uvw.size(); ++j) residuals_[j] = std::abs(uvw[j].z() - evaluate(c, uvw[j].x(), uvw[j].y()).height);
+    return 1.4826 * median(residuals_);
+  }
+
+  // The height at (u0, v0) is x0' A^-1 X' W z: with independent noise of unit variance its
+  // variance is x0' A^-1 (X' W^2 X) A^-1 x0, for the weights of the last solve.
+  double spreadAt(const std::vector<Eigen::Vector3d>& uvw, double u0, double v0) {
+    Eigen::Matrix<double, 6, 6> atwwa = Eigen::Matrix<double, 6, 6>::Zero();
+    for (std::size_t j = 0; j < uvw.size(); ++j) {
+      basis(uvw[j].x(), uvw[j].y());
+      atwwa.noalias() += robust_[j] * robust_[j] * row_ * row_.transpose();
+    }
+    basis(u0, v0);
+    const Eigen::VectorXd y = ata_.topLeftCorner(terms_, terms_).ldlt().solve(row_.head(terms_));
+    return std::sqrt(std::max(0.0, y.dot(atwwa.topLeftCorner(terms_, terms_) * y)));
   }
 
   HeightFit evaluate(const Eigen::VectorXd& c, double u0, double v0) const {
@@ -136,10 +163,22 @@ class HeightPolynomial {
   }
 
   int terms_;
-  double scale_;
+  double scale_, cutoff_;
   Eigen::Matrix<double, 6, 1> row_;
+  Eigen::Matrix<double, 6, 6> ata_;
   std::vector<double> robust_, residuals_;
 };
+
+// A height polynomial over the local plane fitted to some of the neighbours, with their
+// weighted mean colour and input normal.
+struct SurfaceFit {
+  HeightFit heights;
+  Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), input_normal = Eigen::Vector3d::Zero();
+};
+
+// Plain MLS fits the neighbours within this many WRANSAC bands of the plane: far beyond the
+// noise, so only gross outliers are left out.
+constexpr double kPlainBands = 3.0;
 
 // Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
 class LocalSurface {
@@ -152,52 +191,42 @@ class LocalSurface {
     index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
     if (idx_.size() < 3) return out;
     offsets_.resize(idx_.size());
+    gaussian_.resize(idx_.size());
     weights_.resize(idx_.size());
     // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
     // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
     const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(*std::min_element(sq_.begin(), sq_.end()));
     for (std::size_t j = 0; j < idx_.size(); ++j) {
       offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
-      weights_[j] = density_weight_[idx_[j]] * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+      gaussian_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+      weights_[j] = density_weight_[idx_[j]] * gaussian_[j];
     }
-    WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+    const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
-    // Where the neighbourhood looks uncontaminated (nearly all weight inside the noise band, as
-    // Gaussian noise alone leaves it), the robust parts would only cost efficiency: the fit then
-    // uses every neighbour with its Gaussian weight and no reweighting, as plain MLS does.
-    const bool clean = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
-    if (clean) {
-      plane.inliers.resize(idx_.size());
-      for (std::size_t j = 0; j < idx_.size(); ++j) {
-        plane.inliers[j] = static_cast<std::uint32_t>(j);
-        weights_[j] /= density_weight_[idx_[j]];
-      }
+    n_ = plane.normal, e1_ = n_.unitOrthogonal(), e2_ = n_.cross(e1_), origin_ = plane.centroid;
+    const double u0 = -origin_.dot(e1_), v0 = -origin_.dot(e2_);
+    near_.clear();
+    for (std::size_t j = 0; j < idx_.size(); ++j)
+      if (std::abs(n_.dot(offsets_[j] - origin_)) < kPlainBands * plane.band) near_.push_back(static_cast<std::uint32_t>(j));
+    // Plain MLS (the near neighbours, Gaussian weights) is the most efficient fit on clean data.
+    // It is kept where nearly all weight lies inside the noise band, as Gaussian noise alone
+    // leaves it, or where the robust fit (the WRANSAC inliers, clumps weighed down, Tukey
+    // reweighting) agrees with it within its noise: outliers that matter pull it farther.
+    SurfaceFit fit = fitOver(near_, gaussian_, 0, radius, u0, v0);
+    if (1.0 - plane.inlier_weight_share >= s_.clean_outside_share) {
+      SurfaceFit robust = fitOver(plane.inliers, weights_, s_.robust_iterations, radius, u0, v0);
+      const double allowed = s_.consistency * fit.heights.scale * fit.heights.spread;
+      if (!(std::abs(fit.heights.height - robust.heights.height) <= allowed)) fit = robust;
     }
-    const Eigen::Vector3d n = plane.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
-    uvw_.clear();
-    inlier_weights_.clear();
-    Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), input_normal = Eigen::Vector3d::Zero();
-    double weight_sum = 0;
-    for (std::uint32_t j : plane.inliers) {
-      const Eigen::Vector3d d = offsets_[j] - plane.centroid;
-      uvw_.emplace_back(d.dot(e1), d.dot(e2), d.dot(n));
-      inlier_weights_.push_back(weights_[j]);
-      const Point& p = unit_[idx_[j]];
-      rgb += weights_[j] * Eigen::Vector3d(p.r, p.g, p.b);
-      if (s_.normals) input_normal += weights_[j] * p.getNormalVector3fMap().cast<double>();
-      weight_sum += weights_[j];
-    }
-    const double u0 = -plane.centroid.dot(e1), v0 = -plane.centroid.dot(e2);
-    const int order = orderFor(uvw_.size());
-    const HeightFit f = HeightPolynomial(order, radius).fit(uvw_, inlier_weights_, clean ? 0 : s_.robust_iterations, u0, v0);
-    out.point = guess + plane.centroid + u0 * e1 + v0 * e2 + f.height * n;
-    out.normal = (n - f.du * e1 - f.dv * e2).normalized();
-    const Eigen::Vector3d toward = s_.normals && input_normal.norm() > 0 ? input_normal : s_.viewpoint - out.point;
+    const HeightFit& f = fit.heights;
+    out.point = guess + origin_ + u0 * e1_ + v0 * e2_ + f.height * n_;
+    out.normal = (n_ - f.du * e1_ - f.dv * e2_).normalized();
+    const Eigen::Vector3d toward = s_.normals && fit.input_normal.norm() > 0 ? fit.input_normal : s_.viewpoint - out.point;
     if (out.normal.dot(toward) < 0) out.normal = -out.normal;
     out.curvature = plane.curvature;
-    out.rgb = weight_sum > 0 ? Eigen::Vector3d(rgb / weight_sum) : rgb;
+    out.rgb = fit.rgb;
     // A guess that the surface is far from (an isolated outlier's cell) is not moved onto it but dropped.
-    out.ok = out.point.allFinite() && out.normal.allFinite() && (out.point - guess).norm() <= s_.max_move;
+    out.ok = f.ok && out.point.allFinite() && out.normal.allFinite() && (out.point - guess).norm() <= s_.max_move;
     return out;
   }
 
@@ -214,6 +243,28 @@ class LocalSurface {
   }
 
  private:
+  // The height polynomial over the local plane (frame n_, e1_, e2_ at origin_) fitted to the
+  // neighbours `members` with weights w, and their weighted mean colour and input normal.
+  SurfaceFit fitOver(const std::vector<std::uint32_t>& members, const std::vector<double>& w, int robust_iterations,
+                     double radius, double u0, double v0) {
+    uvw_.clear();
+    member_weights_.clear();
+    SurfaceFit fit;
+    double weight_sum = 0;
+    for (std::uint32_t j : members) {
+      const Eigen::Vector3d d = offsets_[j] - origin_;
+      uvw_.emplace_back(d.dot(e1_), d.dot(e2_), d.dot(n_));
+      member_weights_.push_back(w[j]);
+      const Point& p = unit_[idx_[j]];
+      fit.rgb += w[j] * Eigen::Vector3d(p.r, p.g, p.b);
+      if (s_.normals) fit.input_normal += w[j] * p.getNormalVector3fMap().cast<double>();
+      weight_sum += w[j];
+    }
+    if (weight_sum > 0) fit.rgb /= weight_sum;
+    fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff).fit(uvw_, member_weights_, robust_iterations, u0, v0);
+    return fit;
+  }
+
   // The configured order, lowered until there are at least two inliers per coefficient.
   int orderFor(std::size_t inliers) const {
     int order = s_.order;
@@ -228,7 +279,9 @@ class LocalSurface {
   std::vector<std::uint32_t> idx_;
   std::vector<float> sq_;
   std::vector<Eigen::Vector3d> offsets_, uvw_;
-  std::vector<double> weights_, inlier_weights_;
+  std::vector<double> gaussian_, weights_, member_weights_;
+  std::vector<std::uint32_t> near_;
+  Eigen::Vector3d n_, e1_, e2_, origin_;  // the local plane: normal, axes, and a point on it
 };
 
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
@@ -253,7 +306,9 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
   s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));
   s.robust_iterations = std::max(0, p.robust_iterations);
+  s.tukey_cutoff = p.tukey_cutoff_sigmas;
   s.clean_outside_share = p.clean_outside_share;
+  s.consistency = p.consistency_in_errors;
   s.max_move = p.max_move_steps * s.step;
   s.inlier_distance = p.inlier_distance > 0 ? p.inlier_distance / norm.scale : 0.5 * s.h;
   s.order = std::clamp(p.polynomial_order, 0, 2);

@@ -17,12 +17,15 @@
 //    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.
 // 4. Its local reference plane comes from weighted RANSAC, with an inlier band that adapts to
 //    the noise; the inliers form the reduced neighbourhood, whose weighted covariance gives plane
-//    and curvature, and whose weighted mean colour the output colour. Points of clumps denser
-//    than the cloud usually is weigh less. Where almost no weight falls outside the band, the
-//    neighbourhood is taken as clean and fitted as plain MLS (robustness only costs efficiency).
-// 5. A weighted polynomial of the heights over that plane is fitted to the inliers (reweighted
-//    with Tukey's biweight where the neighbourhood is not clean), and the guess is projected onto it; the normal comes from the polynomial's gradient. Guesses with too
-//    little support, or too far from their surface (isolated outliers), are dropped.
+//    and curvature. Points of clumps denser than the cloud usually is weigh less.
+// 5. A weighted polynomial of the heights over that plane is fitted to the inliers, reweighted
+//    with Tukey's biweight, and the guess is projected onto it; the normal comes from the
+//    polynomial's gradient, the colour is the fitted points' weighted mean. Robustness only
+//    costs efficiency on clean data, so plain MLS (every neighbour but gross outliers, no
+//    clump or Tukey weights) is used where almost no weight falls outside the band, or where
+//    the robust fit's height agrees with it within the noise (`consistency_in_errors` of its
+//    standard errors): outliers that matter pull it farther. Guesses with too little support,
+//    or too far from their surface (isolated outliers), are dropped.
 #include <cstddef>
 #include <cstdint>
 
@@ -45,8 +48,10 @@ struct RmlsParams {
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
   double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed)
-  int robust_iterations = 2;        // Tukey reweightings of the polynomial fit (0: plain weighted LSQ)
-  double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS
+  int robust_iterations = 2;        // Tukey reweightings of the robust polynomial fit (0: plain weighted LSQ of the inliers)
+  double tukey_cutoff_sigmas = 2.5;  // Tukey's biweight gives no weight to residuals beyond this many robust sigmas
+  double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS at once
+  double consistency_in_errors = 1.5;  // else plain MLS still, if the robust fit's height is within this many of its standard errors
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn

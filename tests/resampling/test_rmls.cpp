@@ -46,6 +46,21 @@ INSTANTIATE_TEST_SUITE_P(Noise, RmlsOnAPlane,
                                            Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0020}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// Robustness must not cost accuracy on clean data: against plain MLS (every neighbourhood taken
+// as clean) on a closed surface with Gaussian noise only, the RMS may rise by at most 1%.
+TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
+  const auto sphere = makeSphere(0.08);
+  SurfaceSampling s;
+  s.noise_stddev = 0.002;
+  const SampledSurface input = sampleSurface(*sphere, s);
+  RmlsParams p;
+  p.step = 0.005;
+  const SurfaceError robust = measureAgainst(*sphere, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  p.clean_outside_share = 1.0;
+  const SurfaceError plain = measureAgainst(*sphere, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  EXPECT_LT(robust.rms, 1.01 * plain.rms);
+}
+
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
   const auto sphere = makeSphere(0.08);
   SurfaceSampling s;
