@@ -180,11 +180,17 @@ struct SurfaceFit {
 // noise, so only gross outliers are left out.
 constexpr double kPlainBands = 3.0;
 
+// A point with less than this share of the typical number of neighbours around it is isolated
+// (at 2 mm spacing and radius h / 2 the typical count is 4, itself included: a point alone is at
+// 0.25). Typical is the upper quartile around it (near a border most points have fewer
+// neighbours), taken locally as a scan's density falls with range.
+constexpr float kIsolatedDensity = 0.3f;
+
 // Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
 class LocalSurface {
  public:
-  LocalSurface(const Cloud& unit, const KnnIndex& index, const std::vector<float>& density_weight, const Settings& s)
-      : unit_(unit), index_(index), density_weight_(density_weight), s_(s) {}
+  LocalSurface(const Cloud& unit, const KnnIndex& index, const std::vector<float>& relative_density, const Settings& s)
+      : unit_(unit), index_(index), relative_density_(relative_density), s_(s) {}
 
   Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
     Projection out;
@@ -199,7 +205,9 @@ class LocalSurface {
     for (std::size_t j = 0; j < idx_.size(); ++j) {
       offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
       gaussian_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
-      weights_[j] = density_weight_[idx_[j]] * gaussian_[j];
+      // Points of clumps denser than the cloud usually is (small outlier clusters, overlapping
+      // scans) weigh as the same area of surface would.
+      weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * gaussian_[j];
     }
     const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
@@ -231,11 +239,17 @@ class LocalSurface {
   }
 
   // Offsets from a projected point to the input points within `radius` that lie on its tangent
-  // plane (within twice the inlier band), for the hole test: outliers must not "surround" it.
+  // plane (within twice the inlier band), for the hole test: outliers must not "surround" it, so
+  // points isolated among the others here (sparse outliers near the plane) are left out too.
   const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
     index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
     offsets_.clear();
+    if (idx_.empty()) return offsets_;
+    local_density_.clear();
+    for (std::uint32_t j : idx_) local_density_.push_back(relative_density_[j]);
+    const float isolated = kIsolatedDensity * quantile(local_density_, 0.75);
     for (std::uint32_t j : idx_) {
+      if (relative_density_[j] < isolated) continue;
       const Eigen::Vector3d d = unit_[j].getVector3fMap().cast<double>() - pr.point;
       if (std::abs(d.dot(pr.normal)) <= 2 * s_.inlier_distance) offsets_.push_back(d);
     }
@@ -274,10 +288,10 @@ class LocalSurface {
 
   const Cloud& unit_;
   const KnnIndex& index_;
-  const std::vector<float>& density_weight_;
+  const std::vector<float>& relative_density_;
   const Settings& s_;
   std::vector<std::uint32_t> idx_;
-  std::vector<float> sq_;
+  std::vector<float> sq_, local_density_;
   std::vector<Eigen::Vector3d> offsets_, uvw_;
   std::vector<double> gaussian_, weights_, member_weights_;
   std::vector<std::uint32_t> near_;
@@ -353,9 +367,9 @@ struct Candidate {
 
 class Resampler {
  public:
-  Resampler(const Cloud& unit, const KnnIndex& index, const std::vector<float>& density_weight, const Settings& s,
+  Resampler(const Cloud& unit, const KnnIndex& index, const std::vector<float>& relative_density, const Settings& s,
             const RmlsParams& p)
-      : unit_(unit), index_(index), density_weight_(density_weight), s_(s), p_(p) {}
+      : unit_(unit), index_(index), relative_density_(relative_density), s_(s), p_(p) {}
 
   // Projects the grid guesses of the occupied cells.
   std::vector<Projection> projectGrid(const std::vector<CellKey>& cells, const std::vector<Eigen::Vector3d>& centroids) {
@@ -364,7 +378,7 @@ class Resampler {
     const std::int64_t n = static_cast<std::int64_t>(cells.size());
 #pragma omp parallel num_threads(threadCount(p_.threads))
     {
-      LocalSurface surface(unit_, index_, density_weight_, s_);
+      LocalSurface surface(unit_, index_, relative_density_, s_);
 #pragma omp for schedule(dynamic, 256)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, static_cast<std::uint64_t>(i));
@@ -435,7 +449,7 @@ class Resampler {
     const std::int64_t n = static_cast<std::int64_t>(candidates.size());
 #pragma omp parallel num_threads(threadCount(p_.threads))
     {
-      LocalSurface surface(unit_, index_, density_weight_, s_);
+      LocalSurface surface(unit_, index_, relative_density_, s_);
 #pragma omp for schedule(dynamic, 64)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, (std::uint64_t(round + 1) << 40) + static_cast<std::uint64_t>(i));
@@ -452,24 +466,22 @@ class Resampler {
 
   const Cloud& unit_;
   const KnnIndex& index_;
-  const std::vector<float>& density_weight_;
+  const std::vector<float>& relative_density_;
   const Settings& s_;
   const RmlsParams& p_;
 };
 
-// min(1, typical / own) of every point's count of neighbours within `radius`, the typical count
-// being the median: points in clumps denser than the cloud usually is (small outlier clusters,
-// overlapping scans) weigh as the same area of surface would; all others keep weight 1.
-std::vector<float> densityWeights(const KnnIndex& index, double radius, int threads) {
+// Every point's count of neighbours within `radius` relative to the typical (median) count; all
+// 1 when `radius` is 0.
+std::vector<float> relativeDensities(const KnnIndex& index, double radius, int threads) {
   std::vector<float> count(index.size(), 1.0f);
   if (!(radius > 0)) return count;
   forEachNeighbourhood(index, 0, static_cast<float>(radius), threads, "RMLS density",
                        [&count](std::size_t i, const std::uint32_t*, const float*, std::size_t n) { count[i] = float(std::max<std::size_t>(1, n)); });
   const float typical = median(count);
-  for (float& c : count) c = std::min(1.0f, typical / c);
+  for (float& c : count) c /= typical;
   return count;
 }
-
 
 void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
   Point p;
@@ -509,8 +521,8 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   result.radius = s.radius * norm.scale;
   result.inlier_distance = s.inlier_distance * norm.scale;
 
-  const std::vector<float> density_weight = densityWeights(index, params.density_radius_in_h * s.h, params.threads);
-  Resampler resampler(unit, index, density_weight, s, params);
+  const std::vector<float> relative_density = relativeDensities(index, params.density_radius_in_h * s.h, params.threads);
+  Resampler resampler(unit, index, relative_density, s, params);
   std::vector<Eigen::Vector3d> centroids;
   const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
   const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);

@@ -61,6 +61,21 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
   EXPECT_LT(robust.rms, 1.01 * plain.rms);
 }
 
+// Sparse outliers beyond a patch's border must not "surround" a fill candidate there: every
+// point that hole filling adds lies on the surface.
+TEST(Rmls, SparseOutliersDoNotLetHoleFillingPastTheBorder) {
+  const auto plane = makePlanePatch(0.15);
+  SurfaceSampling s;
+  s.sparse_outliers = 0.10;
+  const SampledSurface input = sampleSurface(*plane, s);
+  RmlsParams p;
+  p.step = 0.005;
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
+  ASSERT_LE(r.hole_points, r.cloud.size());
+  for (std::size_t i = r.cloud.size() - r.hole_points; i < r.cloud.size(); ++i)
+    EXPECT_LT(plane->distance(r.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003) << "hole point " << i;
+}
+
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
   const auto sphere = makeSphere(0.08);
   SurfaceSampling s;
