@@ -11,7 +11,8 @@
 //    measured 5-25% worse against PCL's MLS), and the output keeps one point per cell.
 //    Hole filling adds guesses in empty cells next to occupied ones that the local surface passes
 //    through and that lie inside the surface: surrounded by input points (small largest angle
-//    gap). Rounds repeat until holes up to `max_hole_steps` across are closed.
+//    gap; points isolated among their neighbours, as sparse outliers are, do not count). Rounds
+//    repeat until holes up to `max_hole_steps` across are closed.
 // 3. Every guess gets the input points within `radius` (3 h by default), weighted by
 //    exp(-d^2 / b^2) with b the radius: as wide as PCL's MLS at the same radius, so that
 //    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.
@@ -43,7 +44,8 @@ struct RmlsParams {
   double hole_angle_gap = 1.5707963;  // radians: a fill candidate must see no larger gap around it
   int weight_neighbours = 30;       // k of the mean neighbour distances that define h
   double weight_stddev_multiplier = 1.0;  // k in h = mu + k * sigma
-  double density_radius_in_h = 0.5;  // over-dense points weigh typical / own neighbour count within this many h (0: off)
+  double density_radius_in_h = 0.5;  // neighbour counts within this many h: over-dense points weigh typical / own,
+                                     // locally isolated ones do not count in hole filling's surround test (0: off)
   double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped

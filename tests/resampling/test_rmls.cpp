@@ -61,8 +61,15 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
   EXPECT_LT(robust.rms, 1.01 * plain.rms);
 }
 
-// Sparse outliers beyond a patch's border must not "surround" a fill candidate there: every
-// point that hole filling adds lies on the surface.
+// Every point that hole filling added (the output's last ones) lies on the surface: nothing was
+// grown off it.
+void expectFilledPointsOn(const AnalyticSurface& surface, const RmlsResult& r) {
+  ASSERT_LE(r.hole_points, r.cloud.size());
+  for (std::size_t i = r.cloud.size() - r.hole_points; i < r.cloud.size(); ++i)
+    EXPECT_LT(surface.distance(r.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003) << "filled point " << i;
+}
+
+// Sparse outliers beyond a patch's border must not "surround" a fill candidate there.
 TEST(Rmls, SparseOutliersDoNotLetHoleFillingPastTheBorder) {
   const auto plane = makePlanePatch(0.15);
   SurfaceSampling s;
@@ -70,10 +77,7 @@ TEST(Rmls, SparseOutliersDoNotLetHoleFillingPastTheBorder) {
   const SampledSurface input = sampleSurface(*plane, s);
   RmlsParams p;
   p.step = 0.005;
-  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
-  ASSERT_LE(r.hole_points, r.cloud.size());
-  for (std::size_t i = r.cloud.size() - r.hole_points; i < r.cloud.size(); ++i)
-    EXPECT_LT(plane->distance(r.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003) << "hole point " << i;
+  expectFilledPointsOn(*plane, resampleRmls(fromCloud(input.cloud), p));
 }
 
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
@@ -101,9 +105,7 @@ TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
   EXPECT_LT(e_without.coverage, 0.75);
   EXPECT_GT(e_with.coverage, 0.95);
   EXPECT_LT(e_with.rms, 0.001);
-  // Every added point lies on the sphere: nothing was grown off the surface.
-  for (std::size_t i = with.grid_points - with.dropped; i < with.cloud.size(); ++i)
-    EXPECT_LT(sphere->distance(with.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003);
+  expectFilledPointsOn(*sphere, with);
 }
 
 TEST(Rmls, DoesNotGrowPastTheRimOfAPatch) {
