@@ -72,8 +72,7 @@ struct Projection {
 struct HeightFit {
   bool ok = false;
   double height = 0, du = 0, dv = 0;
-  double spread = 0;  // standard error of `height` per unit of noise: sqrt(x0' A^-1 B A^-1 x0)
-  double scale = 0;   // robust spread of the residuals (1.4826 x their median absolute value)
+  double error = 0;  // standard error of `height`, when asked for
 };
 
 // Weighted least squares of w over the polynomial basis of (u, v), made robust by iteratively
@@ -86,7 +85,7 @@ class HeightPolynomial {
       : terms_(order == 2 ? 6 : order == 1 ? 3 : 1), scale_(scale), cutoff_(cutoff_in_sigmas) {}
 
   HeightFit fit(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int robust_iterations, double u0,
-                double v0) {
+                double v0, bool with_error) {
     robust_.assign(w.begin(), w.end());
     Eigen::VectorXd c = solve(uvw, robust_);
     for (int it = 0; it < robust_iterations && c.allFinite(); ++it) {
@@ -101,9 +100,8 @@ class HeightPolynomial {
     }
     if (!c.allFinite()) return {};
     HeightFit f = evaluate(c, u0, v0);
-    f.spread = spreadAt(uvw, u0, v0);
-    f.scale = residualScale(uvw, c);
-    f.ok = std::isfinite(f.spread);
+    if (with_error) f.error = residualScale(uvw, c) * spreadAt(uvw, u0, v0);
+    f.ok = std::isfinite(f.error);
     return f;
   }
 
@@ -137,7 +135,8 @@ class HeightPolynomial {
   }
 
   // The height at (u0, v0) is x0' A^-1 X' W z: with independent noise of unit variance its
-  // variance is x0' A^-1 (X' W^2 X) A^-1 x0, for the weights of the last solve.
+  // variance is x0' A^-1 (X' W^2 X) A^-1 x0, for the weights of the last solve; the standard
+  // error is its root times the noise (the residuals' robust spread).
   double spreadAt(const std::vector<Eigen::Vector3d>& uvw, double u0, double v0) {
     Eigen::Matrix<double, 6, 6> atwwa = Eigen::Matrix<double, 6, 6>::Zero();
     for (std::size_t j = 0; j < uvw.size(); ++j) {
@@ -220,11 +219,11 @@ class LocalSurface {
     // It is kept where nearly all weight lies inside the noise band, as Gaussian noise alone
     // leaves it, or where the robust fit (the WRANSAC inliers, clumps weighed down, Tukey
     // reweighting) agrees with it within its noise: outliers that matter pull it farther.
-    SurfaceFit fit = fitOver(near_, gaussian_, 0, radius, u0, v0);
-    if (1.0 - plane.inlier_weight_share >= s_.clean_outside_share) {
-      SurfaceFit robust = fitOver(plane.inliers, weights_, s_.robust_iterations, radius, u0, v0);
-      const double allowed = s_.consistency * fit.heights.scale * fit.heights.spread;
-      if (!(std::abs(fit.heights.height - robust.heights.height) <= allowed)) fit = robust;
+    const bool clean = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
+    SurfaceFit fit = fitOver(near_, gaussian_, 0, !clean, radius, u0, v0);
+    if (!clean) {
+      SurfaceFit robust = fitOver(plane.inliers, weights_, s_.robust_iterations, false, radius, u0, v0);
+      if (!(std::abs(fit.heights.height - robust.heights.height) <= s_.consistency * fit.heights.error)) fit = robust;
     }
     const HeightFit& f = fit.heights;
     out.point = guess + origin_ + u0 * e1_ + v0 * e2_ + f.height * n_;
@@ -258,9 +257,10 @@ class LocalSurface {
 
  private:
   // The height polynomial over the local plane (frame n_, e1_, e2_ at origin_) fitted to the
-  // neighbours `members` with weights w, and their weighted mean colour and input normal.
+  // neighbours `members` with weights w (and its standard error `with_error`), and their
+  // weighted mean colour and input normal.
   SurfaceFit fitOver(const std::vector<std::uint32_t>& members, const std::vector<double>& w, int robust_iterations,
-                     double radius, double u0, double v0) {
+                     bool with_error, double radius, double u0, double v0) {
     uvw_.clear();
     member_weights_.clear();
     SurfaceFit fit;
@@ -275,7 +275,7 @@ class LocalSurface {
       weight_sum += w[j];
     }
     if (weight_sum > 0) fit.rgb /= weight_sum;
-    fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff).fit(uvw_, member_weights_, robust_iterations, u0, v0);
+    fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff).fit(uvw_, member_weights_, robust_iterations, u0, v0, with_error);
     return fit;
   }
 
