@@ -3,8 +3,27 @@
 #include <algorithm>
 
 #include "segmentation/clusters.h"
+#include "segmentation/concave_split.h"
 
 namespace kitchenmap {
+namespace {
+
+ObjectCandidate candidateOf(const Cloud& above, const std::vector<std::uint32_t>& part, const std::vector<std::uint32_t>& origin,
+                            std::size_t surface) {
+  ObjectCandidate o;
+  o.surface = surface;
+  for (std::uint32_t k : part) {
+    o.points.push_back(origin[k]);
+    const Eigen::Vector3d p = above[k].getVector3fMap().cast<double>();
+    o.centroid += p;
+    o.bbox.extend(p);
+  }
+  o.centroid /= double(part.size());
+  std::sort(o.points.begin(), o.points.end());
+  return o;
+}
+
+}  // namespace
 
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
                                            const ObjectParams& params, int threads, const std::vector<char>& taken) {
@@ -28,17 +47,8 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       double lowest = 1e300;
       for (std::uint32_t k : cluster) lowest = std::min(lowest, height[k]);
       if (lowest > params.contact_distance) continue;  // floating: not standing on the surface
-      ObjectCandidate o;
-      o.surface = s;
-      for (std::uint32_t k : cluster) {
-        o.points.push_back(origin[k]);
-        const Eigen::Vector3d p = above[k].getVector3fMap().cast<double>();
-        o.centroid += p;
-        o.bbox.extend(p);
-      }
-      o.centroid /= double(cluster.size());
-      std::sort(o.points.begin(), o.points.end());
-      objects.push_back(std::move(o));
+      for (const auto& part : splitAtConcaveFolds(above, cluster, params.split))
+        if (part.size() >= params.min_points) objects.push_back(candidateOf(above, part, origin, s));
     }
   }
   return objects;

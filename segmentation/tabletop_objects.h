@@ -1,12 +1,14 @@
 #pragma once
 // Objects standing on a support surface: the points above its outline up to a height limit,
-// clustered by Euclidean distance, each cluster kept when it touches the surface.
+// clustered by Euclidean distance, each cluster kept when it touches the surface and cut where
+// touching objects meet (concave_split.h).
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "core/cloud.h"
+#include "segmentation/concave_split.h"
 #include "segmentation/support_surfaces.h"
 
 namespace kitchenmap {
@@ -17,6 +19,7 @@ struct ObjectParams {
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;
   double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
+  ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
 };
 
 struct ObjectCandidate {

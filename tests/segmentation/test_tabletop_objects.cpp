@@ -1,6 +1,8 @@
-// Objects on a table: open vessels stay whole (their inside meets the rim concavely) and objects
-// standing apart stay apart, seen as a sensor sees them.
+// Objects on a table, seen as a sensor sees them: open vessels and mugs with handles stay whole
+// (their rims are convex), objects standing apart stay apart, and touching objects (a box on a
+// box, two cans side by side) are cut where their surfaces fold inward.
 #include <algorithm>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -15,21 +17,25 @@
 namespace kitchenmap {
 namespace {
 
-TEST(TabletopObjects, ABowlAMugAndABoxOnATableAreThreeObjects) {
-  Random random(11, 0);
+struct TableView {
+  Cloud cloud;
+  std::vector<int> part;  // per point: the mesh part it hit (0 the table, objects from 1)
+  std::vector<ObjectCandidate> objects;
+};
+
+// A 60 x 60 cm table top at 0.75 m under the given objects, seen by a sensor 1 m in front and
+// 0.7 m above it, rays about 1.3 mm apart at the objects, 1 mm range noise; the objects found.
+TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random) {
   sim::TriangleMesh scene;
-  // A 60 x 60 cm table top at 0.75 m and three objects 20 cm apart on it.
   scene.append(sim::makeBox({0.6, 0.6, 0.02}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.74)), 0);
-  const char* classes[] = {"bowl", "mug", "box"};
-  for (int k = 0; k < 3; ++k)
-    scene.append(makeKitchenware(classes[k], random), Eigen::Isometry3d(Eigen::Translation3d(-0.2 + 0.2 * k, 0, 0.75)), k + 1);
-  // A sensor 1 m in front and 0.7 m above the table, rays about 1.3 mm apart at the objects, 1 mm noise.
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    scene.append(objects[k].first, Eigen::Isometry3d(Eigen::Translation3d(objects[k].second)), int(k) + 1);
   const Eigen::Vector3d eye(0, -1.0, 1.45), target(0, 0, 0.8);
   const Eigen::Vector3d forward = (target - eye).normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(),
                         down = forward.cross(right);
   const double angle = 0.0012;  // radians between rays
   const sim::Raycaster caster(scene);
-  Cloud cloud;
+  TableView view;
   for (int j = -250; j <= 250; ++j)
     for (int i = -350; i <= 350; ++i) {
       const Eigen::Vector3d ray = (forward + right * (i * angle) + down * (j * angle)).normalized();
@@ -37,24 +43,83 @@ TEST(TabletopObjects, ABowlAMugAndABoxOnATableAreThreeObjects) {
       if (!hit) continue;
       Point q;
       q.getVector3fMap() = (eye + (hit->range + 0.001 * random.gaussian()) * ray).cast<float>();
-      cloud.push_back(q);
+      view.cloud.push_back(q);
+      view.part.push_back(scene.face_part[hit->face]);
     }
   NormalParams normals;
   normals.radius = 0.01;
   normals.viewpoint = eye.cast<float>();
-  estimateNormals(cloud, normals);
+  estimateNormals(view.cloud, normals);
   SupportSurface table;
   table.plane = Eigen::Vector4d(0, 0, 1, -0.75);
   table.polygon = {{-0.3, -0.3, 0.75}, {0.3, -0.3, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
-  const std::vector<ObjectCandidate> objects = findObjectsOn(cloud, {table}, ObjectParams{});
-  ASSERT_EQ(objects.size(), 3u);
+  view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{});
+  return view;
+}
+
+// Every object found is one of the objects placed, each of them found once: at least 95% of an
+// object's points hit one placed object, and no two objects are mostly the same one.
+void expectOneObjectPerPlacedObject(const TableView& view, std::size_t placed) {
+  ASSERT_EQ(view.objects.size(), placed);
+  std::vector<int> found;
+  for (const ObjectCandidate& o : view.objects) {
+    std::map<int, std::size_t> hits;
+    for (std::uint32_t i : o.points) ++hits[view.part[i]];
+    const auto most = std::max_element(hits.begin(), hits.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    EXPECT_GE(double(most->second), 0.95 * double(o.points.size())) << "object of placed object " << most->first;
+    EXPECT_GE(most->first, 1);
+    found.push_back(most->first);
+  }
+  std::sort(found.begin(), found.end());
+  EXPECT_TRUE(std::adjacent_find(found.begin(), found.end()) == found.end());
+}
+
+TEST(TabletopObjects, ABowlAMugAndABoxOnATableAreThreeObjects) {
+  Random random(11, 0);
+  std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> objects;
+  const char* classes[] = {"bowl", "mug", "box"};
+  for (int k = 0; k < 3; ++k) objects.emplace_back(makeKitchenware(classes[k], random), Eigen::Vector3d(-0.2 + 0.2 * k, 0, 0.75));
+  const TableView view = viewOfTable(objects, random);
+  expectOneObjectPerPlacedObject(view, 3);
   std::vector<double> x;
-  for (const ObjectCandidate& o : objects) {
+  for (const ObjectCandidate& o : view.objects) {
     EXPECT_NEAR(o.centroid.y(), 0, 0.06);
     x.push_back(o.centroid.x());
   }
   std::sort(x.begin(), x.end());
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(x[k], -0.2 + 0.2 * k, 0.06);
+}
+
+TEST(TabletopObjects, MugsWithHandlesStayWhole) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Random random(seed, 0);
+    std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> objects;
+    for (int k = 0; k < 3; ++k) objects.emplace_back(makeKitchenware("mug", random), Eigen::Vector3d(-0.2 + 0.2 * k, 0, 0.75));
+    expectOneObjectPerPlacedObject(viewOfTable(objects, random), 3);
+  }
+}
+
+TEST(TabletopObjects, ABoxStackedOnABoxIsTwoObjects) {
+  Random random(12, 0);
+  const TableView view = viewOfTable({{sim::makeBox({0.24, 0.18, 0.08}), {0, 0, 0.79}},
+                                      {sim::makeBox({0.14, 0.12, 0.06}), {0.02, 0.01, 0.86}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+}
+
+TEST(TabletopObjects, TouchingCansAreTwoObjects) {
+  Random random(13, 0);
+  const double radius = 0.035;
+  const TableView view = viewOfTable({{sim::makeCylinder(radius, 0.12), {-radius, 0, 0.75}},
+                                      {sim::makeCylinder(radius, 0.10), {radius, 0, 0.75}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+}
+
+TEST(TabletopObjects, TouchingBoxesSideBySideAreTwoObjects) {
+  Random random(14, 0);
+  // The right box stands 4 cm further forward, so the sensor sees its left side meet the other's front.
+  const TableView view = viewOfTable({{sim::makeBox({0.12, 0.10, 0.20}), {0.04, 0, 0.85}},
+                                      {sim::makeBox({0.12, 0.12, 0.14}), {0.16, -0.03, 0.82}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
 }
 
 }  // namespace
