@@ -163,11 +163,13 @@ struct Meeting {
 class Splitter {
  public:
   Splitter(const Cloud& cloud, const std::vector<std::uint32_t>& cluster, const ConcaveSplitParams& params)
-      : cloud_(cloud), cluster_(cluster), params_(params), grid_(patchesOf(cloud, cluster, params.patch_size)) {
-    fitNormals(cloud, cluster, params, grid_);
-  }
+      : cloud_(cloud), cluster_(cluster), params_(params), grid_(patchesOf(cloud, cluster, params.patch_size)) {}
+
+  // Whether the cells hold enough points on average for their normals to tell a fold from noise.
+  bool sampledDensely() const { return double(cluster_.size()) >= params_.min_cell_points * double(grid_.patches.size()); }
 
   std::vector<std::vector<std::uint32_t>> parts() {
+    fitNormals(cloud_, cluster_, params_, grid_);
     findFaces();
     mergeInto(&Splitter::isCrumb);
     joinFacesByEvidence();
@@ -309,7 +311,9 @@ class Splitter {
 std::vector<std::vector<std::uint32_t>> splitAtConcaveFolds(const Cloud& cloud, const std::vector<std::uint32_t>& cluster,
                                                             const ConcaveSplitParams& params) {
   if (cluster.empty()) return {};
-  return Splitter(cloud, cluster, params).parts();
+  Splitter splitter(cloud, cluster, params);
+  if (!splitter.sampledDensely()) return {cluster};
+  return splitter.parts();
 }
 
 }  // namespace kitchenmap

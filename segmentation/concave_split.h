@@ -17,11 +17,14 @@ struct ConcaveSplitParams {
   double fold_angle_degrees = 20;   // neighbouring cells whose normals converge by more meet in a fold
   double min_part_width = 0.04;     // metres: a part narrower than this across its second axis is no object
   std::size_t min_part_points = 30; // a part with fewer points is no object
+  double min_cell_points = 8;       // fewer points a cell on average: normals too rough, the cluster stays whole
   std::uint64_t seed = 1;           // of the normals' robust plane fits
 };
 
 // The parts of `cluster` (indices into `cloud`, whose normals must be set), each ascending,
-// together holding every point of the cluster. One part when nothing folds inward.
+// together holding every point of the cluster. One part when nothing folds inward, or when the
+// cluster is sampled too sparsely to tell (a model fused from scans at 5 mm holds 1-4 points a
+// 1 cm cell, a range camera's view of a table top at 1 m 20-50).
 std::vector<std::vector<std::uint32_t>> splitAtConcaveFolds(const Cloud& cloud, const std::vector<std::uint32_t>& cluster,
                                                             const ConcaveSplitParams& params);
 

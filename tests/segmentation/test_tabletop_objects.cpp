@@ -1,6 +1,7 @@
-// Objects on a table, seen as a sensor sees them: open vessels and mugs with handles stay whole
-// (their rims are convex), objects standing apart stay apart, and touching objects (a box on a
-// box, two cans side by side) are cut where their surfaces fold inward.
+// Objects on a table, seen as a sensor sees them: open vessels, mugs with handles and bottles
+// stay whole (rims are convex, handles and necks too thin to be objects), objects standing apart
+// stay apart, and touching objects (a box on a box, two cans side by side) are cut where their
+// surfaces fold inward.
 #include <algorithm>
 #include <map>
 
@@ -90,11 +91,13 @@ TEST(TabletopObjects, ABowlAMugAndABoxOnATableAreThreeObjects) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(x[k], -0.2 + 0.2 * k, 0.06);
 }
 
-TEST(TabletopObjects, MugsWithHandlesStayWhole) {
+// A mug's handle and a bottle's neck meet the rest in folds, but are too thin to be objects.
+TEST(TabletopObjects, MugsWithHandlesAndBottlesStayWhole) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Random random(seed, 0);
     std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> objects;
-    for (int k = 0; k < 3; ++k) objects.emplace_back(makeKitchenware("mug", random), Eigen::Vector3d(-0.2 + 0.2 * k, 0, 0.75));
+    for (const char* cls : {"mug", "bottle", "mug"})
+      objects.emplace_back(makeKitchenware(cls, random), Eigen::Vector3d(-0.2 + 0.2 * double(objects.size()), 0, 0.75));
     expectOneObjectPerPlacedObject(viewOfTable(objects, random), 3);
   }
 }
