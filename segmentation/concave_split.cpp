@@ -317,4 +317,3 @@ std::vector<std::vector<std::uint32_t>> splitAtConcaveFolds(const Cloud& cloud, 
 }
 
 }  // namespace kitchenmap
-

@@ -14,7 +14,10 @@
 namespace kitchenmap {
 
 struct ObjectParams {
-  double min_height = 0.03;        // metres above the surface: lower points belong to it
+  double min_height = 0.03;        // metres above the surface: lower points belong to it, at most
+  double surface_sigmas = 4;       // points within this many robust sigmas of the surface's plane belong to it
+  double lowest_min_height = 0.015;  // metres: however smooth the surface, lower points belong to it (below,
+                                     // the feet of objects standing together join)
   double max_height = 0.50;        // metres above the surface: higher points are not on it
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;

@@ -3,6 +3,7 @@
 // stay apart, and touching objects (a box on a box, two cans side by side) are cut where their
 // surfaces fold inward.
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,8 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   normals.viewpoint = eye.cast<float>();
   estimateNormals(view.cloud, normals);
   SupportSurface table;
+  for (std::uint32_t i = 0; i < view.cloud.size(); ++i)
+    if (view.part[i] == 0 && std::abs(view.cloud[i].z - 0.75) < 0.01) table.points.push_back(i);
   table.plane = Eigen::Vector4d(0, 0, 1, -0.75);
   table.polygon = {{-0.3, -0.3, 0.75}, {0.3, -0.3, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
   view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{});
@@ -100,6 +103,16 @@ TEST(TabletopObjects, MugsWithHandlesAndBottlesStayWhole) {
       objects.emplace_back(makeKitchenware(cls, random), Eigen::Vector3d(-0.2 + 0.2 * double(objects.size()), 0, 0.75));
     expectOneObjectPerPlacedObject(viewOfTable(objects, random), 3);
   }
+}
+
+// Objects begin where the table's noise allows, 1.5 cm up on a table as smooth as this one (1 mm
+// noise), not at a fixed 3 cm: a plate 1.5-2.5 cm tall is found, and a can keeps its foot.
+TEST(TabletopObjects, APlateIsFoundAndACanKeepsItsFoot) {
+  Random random(15, 0);
+  const TableView view = viewOfTable({{makeKitchenware("plate", random), {-0.1, 0, 0.75}},
+                                      {makeKitchenware("can", random), {0.15, 0, 0.75}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+  for (const ObjectCandidate& o : view.objects) EXPECT_LT(o.bbox.min().z(), 0.75 + 0.016);
 }
 
 TEST(TabletopObjects, ABoxStackedOnABoxIsTwoObjects) {
