@@ -14,7 +14,7 @@ namespace kitchenmap {
 struct ConcaveSplitParams {
   double patch_size = 0.01;         // metres: the cells whose normals are compared
   double normal_radius = 0.02;      // metres: a cell's normal is fitted to the points this close to its centre
-  double fold_angle_degrees = 20;   // neighbouring cells whose normals converge by more meet in a fold
+  double fold_angle_degrees = 20;   // cells whose normals differ by more meet sharply (in a fold when they converge)
   double min_part_width = 0.04;     // metres: a part narrower than this across its second axis is no object
   std::size_t min_part_points = 30; // a part with fewer points is no object
   double min_cell_points = 8;       // fewer points a cell on average: normals too rough, the cluster stays whole

@@ -1,7 +1,7 @@
 #pragma once
-// Objects standing on a support surface: the points above its outline up to a height limit,
-// clustered by Euclidean distance, each cluster kept when it touches the surface and cut where
-// touching objects meet (concave_split.h).
+// Objects standing on a support surface: the points above its outline, from where its noise ends
+// up to a height limit, clustered by Euclidean distance, each cluster kept when it touches the
+// surface and cut where touching objects meet (concave_split.h).
 #include <cstdint>
 #include <vector>
 
@@ -14,10 +14,12 @@
 namespace kitchenmap {
 
 struct ObjectParams {
-  double min_height = 0.03;        // metres above the surface: lower points belong to it, at most
-  double surface_sigmas = 4;       // points within this many robust sigmas of the surface's plane belong to it
-  double lowest_min_height = 0.015;  // metres: however smooth the surface, lower points belong to it (below,
-                                     // the feet of objects standing together join)
+  // Where objects begin above the surface: `surface_sigmas` robust sigmas of the surface's own
+  // points about its plane, within [lowest_min_height, min_height] metres. Below 1.5 cm the feet
+  // of objects standing together join.
+  double min_height = 0.03;
+  double lowest_min_height = 0.015;
+  double surface_sigmas = 4;
   double max_height = 0.50;        // metres above the surface: higher points are not on it
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;
