@@ -13,6 +13,8 @@ void addEnvironmentOptions(CLI::App& sub, EnvironmentParams& e) {
   sub.add_option("--max-front-width", e.fronts.max_width, "Widest front (m)")->capture_default_str()->group(g);
   sub.add_option("--min-front-height", e.fronts.min_height, "Lowest front, e.g. a drawer (m)")->capture_default_str()->group(g);
   sub.add_option("--max-front-height", e.fronts.max_height, "Tallest front (m)")->capture_default_str()->group(g);
+  sub.add_option("--handle-height", e.fronts.handle_height, "How far a handle's cells stand out of its front on average (m)")->capture_default_str()->group(g);
+  sub.add_option("--handle-rim-height", e.fronts.handle_rim_height, "How far the cells around them that belong to the handle stand out at least (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-inset", e.fronts.handle_inset, "Typical distance from a door's free edge to its handle (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-tolerance", e.fronts.handle_tolerance, "How far a handle may miss a drawer's middle or a door's inset (m)")->capture_default_str()->group(g);
   sub.add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str()->group(g);

@@ -73,13 +73,13 @@ struct PlaneImage {
   std::vector<int> beyond;                         // points from the handle depth out to twice it
   std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
 
-  // A cell whose points stand out of the plane on average (a handle, seen through the noise).
-  bool proud(int c, double height) const { return front_count[c] >= 2 && front_offset[c] >= height * front_count[c]; }
-
   int index(int s, int t) const { return t * width + s; }
   bool inside(int s, int t) const { return s >= 0 && t >= 0 && s < width && t < height; }
   Eigen::Vector3d at(double s, double t) const { return origin + (s * right + t * upward) * cell; }
 };
+
+// The mean offset of a cell's points from the plane (its handle layer included).
+double meanOffset(const PlaneImage& im, int c) { return im.front_offset[c] / im.front_count[c]; }
 
 // The normal of a piece turned to where its points' normals face (the sensors' side).
 Eigen::Vector3d outwardNormal(const Cloud& cloud, const PlanePiece& piece) {
@@ -202,18 +202,61 @@ double onShareAround(const PlaneImage& im, const Region& r, int width) {
   return total ? double(on) / total : 0;
 }
 
-// Handles: compact groups of cells whose points stand `height` out of the plane on average
-// (robust to noise wider than the handle's height), surrounded by the
-// plane and away from the image's border (a counter's edge or a chair in front is no handle).
-std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height) {
+// The level and spread of the cells' mean offsets around each cell (over blocks of cells and
+// their neighbours): where the plane is seen from farther off, or fits it a little less well,
+// noise alone lifts some cells as far out as a knob stands.
+class LocalLevel {
+  static constexpr int kBlock = 10;  // cells
+
+ public:
+  explicit LocalLevel(const PlaneImage& im) : bw_((im.width + kBlock - 1) / kBlock), bh_((im.height + kBlock - 1) / kBlock) {
+    level_.assign(std::size_t(bw_) * bh_, 0.0), spread_.assign(level_.size(), 0.0);
+    for (int bt = 0; bt < bh_; ++bt)
+      for (int bs = 0; bs < bw_; ++bs) {
+        std::vector<double> means;
+        for (int t = (bt - 1) * kBlock; t < (bt + 2) * kBlock; ++t)
+          for (int s = (bs - 1) * kBlock; s < (bs + 2) * kBlock; ++s)
+            if (im.inside(s, t) && im.front_count[im.index(s, t)] >= 2)
+              means.push_back(meanOffset(im, im.index(s, t)));
+        if (means.size() < 20) continue;
+        const double m = median(means);
+        for (double& v : means) v = std::abs(v - m);
+        level_[bt * bw_ + bs] = m, spread_[bt * bw_ + bs] = 1.4826 * median(means);
+      }
+  }
+  double level(int s, int t) const { return level_[(t / kBlock) * bw_ + s / kBlock]; }
+  double spread(int s, int t) const { return spread_[(t / kBlock) * bw_ + s / kBlock]; }
+
+ private:
+  int bw_, bh_;
+  std::vector<double> level_, spread_;
+};
+
+// Handles: compact groups of cells whose points stand out of the plane on average (robust to
+// noise wider than the handle's height), surrounded by the plane and away from the image's
+// border (a counter's edge or a chair in front is no handle). Out of the local level, a group's
+// cells stand `height` and three local spreads; cells within two of those that stand out less,
+// down to `rim_height` (by as much less as the spread is wide) and two spreads, belong to it too:
+// a knob's face stands about `height` out, so in noise only some of its cells reach that far.
+std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height, double rim_height) {
   constexpr double kHandleSolidity = 0.2;
-  std::vector<bool> proud(im.on.size(), false);
-  for (int c = 0; c < int(proud.size()); ++c) proud[c] = im.proud(c, height);
-  const std::vector<bool> grown = dilated(im, proud);  // a bar seen in pieces (its posts shadow it) is one handle
+  const LocalLevel local(im);
+  const auto standsOut = [&](int c, double least, double spreads) {
+    if (im.front_count[c] < 2) return false;
+    const int s = c % im.width, t = c / im.width;
+    const double out = meanOffset(im, c) - local.level(s, t);
+    return out >= least && out >= spreads * local.spread(s, t);
+  };
+  std::vector<bool> proud(im.on.size(), false), rim(im.on.size(), false);
+  for (int c = 0; c < int(proud.size()); ++c) proud[c] = standsOut(c, height, 3);
+  const std::vector<bool> near_proud = dilated(im, dilated(im, proud));
+  for (int c = 0; c < int(rim.size()); ++c)
+    rim[c] = near_proud[c] && standsOut(c, std::max(rim_height, height - local.spread(c % im.width, c / im.width)), 2);
+  const std::vector<bool> grown = dilated(im, rim);  // a bar seen in pieces (its posts shadow it) is one handle
   std::vector<ImageHandle> handles;
   const double cell = im.cell;
   for (std::vector<int> group : components(im, grown)) {
-    group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !proud[c]; }), group.end());
+    group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !rim[c]; }), group.end());
     Region r{1e9, -1e9, 1e9, -1e9};
     for (int c : group) {
       const int s = c % im.width, t = c / im.width;
@@ -256,10 +299,45 @@ struct EdgeEvidence {
   std::vector<bool> border, gap, edge;  // per cell; edge = border or gap
 };
 
+// Rows at the top and bottom of the occupied cells that lie off the plane as a whole: a counter
+// top's edge standing out over the fronts, a recessed plinth below them, which a band widened to
+// a camera's noise takes in. Each row's level is the median of its cells' mean offsets.
+void clearOffsetRows(const PlaneImage& im, double step, std::vector<bool>& occupied) {
+  constexpr int kLeastCells = 5, kMostRows = 15;
+  std::vector<double> all;
+  std::vector<std::optional<double>> row_level(im.height);
+  for (int t = 0; t < im.height; ++t) {
+    std::vector<double> row;
+    for (int s = 0; s < im.width; ++s)
+      if (occupied[im.index(s, t)] && im.front_count[im.index(s, t)] >= 2) row.push_back(meanOffset(im, im.index(s, t)));
+    all.insert(all.end(), row.begin(), row.end());
+    if (int(row.size()) >= kLeastCells) row_level[t] = median(std::move(row));
+  }
+  if (all.empty()) return;
+  const double level = median(std::move(all));
+  const auto offRow = [&](int t) { return row_level[t] && std::abs(*row_level[t] - level) >= step; };
+  const auto clearRow = [&](int t) {
+    for (int s = 0; s < im.width; ++s) occupied[im.index(s, t)] = false;
+  };
+  int bottom = 0, top = im.height - 1;
+  while (bottom < im.height && !row_level[bottom]) ++bottom;
+  while (top >= 0 && !row_level[top]) --top;
+  // The innermost row off the plane near each end, and every row outside it (a row half on the
+  // edge and half on the front lies between the two levels).
+  int last_off_bottom = -1, last_off_top = im.height;
+  for (int t = bottom; t < std::min(top + 1, bottom + kMostRows); ++t)
+    if (offRow(t)) last_off_bottom = t;
+  for (int t = top; t > std::max(last_off_bottom, top - kMostRows); --t)
+    if (offRow(t)) last_off_top = t;
+  for (int t = 0; t <= last_off_bottom; ++t) clearRow(t);
+  for (int t = last_off_top; t < im.height; ++t) clearRow(t);
+}
+
 // Occupied cells: points on the plane or a handle, small holes (most neighbours occupied) closed.
-std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles) {
+std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles, double step) {
   std::vector<bool> occupied(im.on.size(), false);
   for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0;
+  clearOffsetRows(im, step, occupied);
   for (const ImageHandle& h : handles)
     for (int t = int(h.extent.t0); t < int(h.extent.t1); ++t)
       for (int s = int(h.extent.s0); s < int(h.extent.s1); ++s) occupied[im.index(s, t)] = true;
@@ -485,16 +563,24 @@ class Layout {
     std::vector<int> from(n + 1, -1);
     std::vector<double> cut(n, 0);
     for (int i = 1; i < n; ++i) cut[i] = kCut - kEvidence * cutEvidence(r, r.s0 + i);
-    best[0] = 0;
+    // The row may begin and end up to a margin inside what was seen: the ends of a row show
+    // a panel's edge and mixed returns a centimetre or two beyond the outer fronts. Leaving out
+    // the whole margin costs as much as a cut.
+    const int margin = std::min(n / 4, int(kLeastPart / p_.cell));
+    const auto trimmed = [&](int cells) { return margin ? kCut * cells / margin : 0.0; };
+    for (int i = 0; i <= margin; ++i) best[i] = trimmed(i);
     for (int j = 1; j <= n; ++j)
       for (int i = 0; i < j; ++i) {
         if (!std::isfinite(best[i])) continue;
-        const double cost = best[i] + cut[i] + columnCost(r, r.s0 + i, r.s0 + j);
+        const double cost = best[i] + (from[i] >= 0 ? cut[i] : 0.0) + columnCost(r, r.s0 + i, r.s0 + j);
         if (cost < best[j]) best[j] = cost, from[j] = i;
       }
-    if (!std::isfinite(best[n])) return {r};
+    int end = n;
+    for (int j = n - margin; j < n; ++j)
+      if (best[j] + trimmed(n - j) < best[end]) end = j;
+    if (!std::isfinite(best[end])) return {r};
     std::vector<Region> out;
-    for (int j = n; j > 0; j = from[j]) out.push_back({r.s0 + from[j], r.s0 + j, r.t0, r.t1});
+    for (int j = end; from[j] >= 0; j = from[j]) out.push_back({r.s0 + from[j], r.s0 + j, r.t0, r.t1});
     std::reverse(out.begin(), out.end());
     return out;
   }
@@ -614,8 +700,8 @@ DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<d
 
 std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
   const PlaneImage im = imageOf(cloud, piece, p);
-  const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height);
-  const std::vector<bool> occupied = occupancy(im, handles);
+  const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height, p.handle_rim_height);
+  const std::vector<bool> occupied = occupancy(im, handles, p.handle_rim_height);
   const EdgeEvidence edges = edgeEvidence(im, occupied, handles);
   // Border and gap points are fitted apart: the sparse gaps would otherwise wait behind the many
   // short segments of a ragged border.
@@ -667,6 +753,22 @@ std::optional<double> depthBehind(const DetectedFront& f, const std::vector<Plan
   return depth;
 }
 
+// Whether a piece is the tail of a larger parallel piece's noise: points just beyond that
+// piece's band (noise grows with range, so the far end of a front row spills out of any one
+// band), in front of or behind it, within both bands of it. Its handles are the larger piece's.
+bool isNoiseTail(const PlanePiece& piece, const std::vector<PlanePiece>& pieces) {
+  const Eigen::Vector3d n = piece.plane.head<3>();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& q : piece.outline) centre += q / double(piece.outline.size());
+  for (const PlanePiece& other : pieces) {
+    const Eigen::Vector3d m = other.plane.head<3>();
+    if (other.points.size() <= piece.points.size() || std::abs(m.dot(n)) < std::cos(10 * M_PI / 180)) continue;
+    const double apart = std::abs(m.dot(centre) + other.plane[3]);
+    if (apart <= other.band + piece.band && insideOutline(other.outline, m, centre)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams& params) {
@@ -686,6 +788,7 @@ std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams
 std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params) {
   std::vector<DetectedFront> fronts;
   for (const PlanePiece& piece : vertical) {
+    if (isNoiseTail(piece, vertical)) continue;
     std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
     for (DetectedFront& f : found) f.depth = depthBehind(f, vertical, params.max_depth);
     fronts.insert(fronts.end(), found.begin(), found.end());

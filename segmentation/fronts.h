@@ -42,7 +42,8 @@ struct FrontParams {
   double cell = 0.01;             // metres: the plane image's grid
   double gap_depth = 0.10;        // metres behind the plane still counted as seen through a gap
   double handle_depth = 0.08;     // metres in front of the plane still counted as a handle
-  double handle_height = 0.015;   // metres: a handle's cells stand this far out on average
+  double handle_height = 0.015;   // metres: a handle's cells stand this far out on average ...
+  double handle_rim_height = 0.010;  // ... and the cells around them that belong to it at least this far
   double handle_inset = 0.04;     // metres from a door's free edge to its handle's centre, typically
   double handle_tolerance = 0.02; // metres a handle may miss the middle of a drawer or a door's inset
   double min_side_support = 0.5;  // share of a cut (or a side) that edge points must cover

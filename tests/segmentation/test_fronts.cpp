@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/random.h"
 #include "core/session.h"
 #include "segmentation/fronts.h"
 #include "registration/merge.h"
@@ -80,6 +81,53 @@ TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
     EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
     EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
     EXPECT_EQ(fronts[k].cls, k < 2 ? "cabinet" : "drawer") << k;
+  }
+}
+
+// A base-unit row facing -y as a range camera sees it from about 2 m: 12 mm of noise along the
+// view, 16 points a square centimetre. Knobs 4 cm across whose faces stand only 1.5 cm out (in
+// noise, only some of their cells reach that far on average), the counter top's edge 2.1 cm
+// proud above the fronts and the plinth 1.9 cm recessed below them, both within the band the
+// noise widens the plane to.
+Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs) {
+  Cloud cloud;
+  Random random(7, 0);
+  const auto add = [&](double x, double y, double z) {
+    Point q;
+    q.x = float(x), q.y = float(y + 0.008 * random.gaussian()), q.z = float(z);
+    q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
+    cloud.push_back(q);
+  };
+  const auto onKnob = [&](double x, double z) {
+    return std::any_of(knobs.begin(), knobs.end(), [&](const auto& k) { return (Eigen::Vector2d(x, z) - k).norm() < 0.02; });
+  };
+  for (double x = 0.00125; x < 1.6; x += 0.0025)
+    for (double z = 0.06125; z < 0.90; z += 0.0025) {
+      const double y = z < 0.10 ? 0.019 : z > 0.87 ? -0.018 : onKnob(x, z) ? -0.015 : 0.0;
+      add(x, y, z);
+    }
+  return cloud;
+}
+
+TEST(Fronts, KnobsInCameraNoiseAndTheCounterEdgeAboveDoNotMisplaceTheFronts) {
+  // Two doors (0-0.5, 0.5-1.0 m) with knobs 4 cm from their free edges, and a drawer over a door
+  // at 1.0-1.6 m, the drawer's knob in its middle, the door's near its free edge.
+  const Cloud cloud = noisyRowWithKnobs({{0.46, 0.74}, {0.96, 0.74}, {1.30, 0.81}, {1.04, 0.58}});
+  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
+  std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
+    return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
+  });
+  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.5, 0.86}, {0.5, 0.1, 1.0, 0.86},
+                                                       {1.0, 0.1, 1.6, 0.70}, {1.0, 0.70, 1.6, 0.86}};
+  ASSERT_EQ(fronts.size(), expected.size());
+  for (std::size_t k = 0; k < fronts.size(); ++k) {
+    EXPECT_NEAR(fronts[k].corners[0].x(), expected[k][0], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[0].z(), expected[k][1], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
+    ASSERT_TRUE(fronts[k].handle.has_value()) << k;
+    EXPECT_EQ(fronts[k].handle->kind, "knob") << k;
+    EXPECT_EQ(fronts[k].cls, k < 3 ? "cabinet" : "drawer") << k;
   }
 }
 
