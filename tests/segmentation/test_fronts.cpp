@@ -58,6 +58,26 @@ Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles) {
   return cloud;
 }
 
+// The fronts found on a row facing -y, left to right and, in a column, bottom to top.
+std::vector<DetectedFront> frontsOfRow(const Cloud& cloud) {
+  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
+  std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
+    return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
+  });
+  return fronts;
+}
+
+// The fronts are the rectangles {x0, z0, x1, z1}, each corner within 2 cm.
+void expectRectangles(const std::vector<DetectedFront>& fronts, const std::vector<std::array<double, 4>>& expected) {
+  ASSERT_EQ(fronts.size(), expected.size());
+  for (std::size_t k = 0; k < fronts.size(); ++k) {
+    EXPECT_NEAR(fronts[k].corners[0].x(), expected[k][0], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[0].z(), expected[k][1], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
+  }
+}
+
 TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
   // A pair of doors (0-0.4, 0.4-0.8 m) with vertical bars at their shared edge, and three drawers
   // stacked at 0.8-1.2 m (0.1-0.4, 0.4-0.65 and 0.65-0.86 m high) with horizontal bars in their
@@ -68,25 +88,18 @@ TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
   const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
                                            box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
                                            box(0.94, 0.34, 1.06, 0.36)});
-  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
-  std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
-    return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
-  });
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
   const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
                                                        {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
-  ASSERT_EQ(fronts.size(), expected.size());
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
   for (std::size_t k = 0; k < fronts.size(); ++k) {
-    EXPECT_NEAR(fronts[k].corners[0].x(), expected[k][0], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[0].z(), expected[k][1], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
     EXPECT_EQ(fronts[k].cls, k < 2 ? "cabinet" : "drawer") << k;
   }
 }
 
-// A base-unit row facing -y as a range camera sees it from about 2 m: 12 mm of noise along the
+// A base-unit row facing -y as a range camera sees it from about 1.5 m: 8 mm of noise along the
 // view, 16 points a square centimetre. Knobs 4 cm across whose faces stand only 1.5 cm out (in
-// noise, only some of their cells reach that far on average), the counter top's edge 2.1 cm
+// noise, only some of their cells reach that far on average), the counter top's edge 1.8 cm
 // proud above the fronts and the plinth 1.9 cm recessed below them, both within the band the
 // noise widens the plane to.
 Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs) {
@@ -113,18 +126,11 @@ TEST(Fronts, KnobsInCameraNoiseAndTheCounterEdgeAboveDoNotMisplaceTheFronts) {
   // Two doors (0-0.5, 0.5-1.0 m) with knobs 4 cm from their free edges, and a drawer over a door
   // at 1.0-1.6 m, the drawer's knob in its middle, the door's near its free edge.
   const Cloud cloud = noisyRowWithKnobs({{0.46, 0.74}, {0.96, 0.74}, {1.30, 0.81}, {1.04, 0.58}});
-  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
-  std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
-    return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
-  });
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
   const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.5, 0.86}, {0.5, 0.1, 1.0, 0.86},
                                                        {1.0, 0.1, 1.6, 0.70}, {1.0, 0.70, 1.6, 0.86}};
-  ASSERT_EQ(fronts.size(), expected.size());
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
   for (std::size_t k = 0; k < fronts.size(); ++k) {
-    EXPECT_NEAR(fronts[k].corners[0].x(), expected[k][0], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[0].z(), expected[k][1], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[2].x(), expected[k][2], 0.02) << k;
-    EXPECT_NEAR(fronts[k].corners[2].z(), expected[k][3], 0.02) << k;
     ASSERT_TRUE(fronts[k].handle.has_value()) << k;
     EXPECT_EQ(fronts[k].handle->kind, "knob") << k;
     EXPECT_EQ(fronts[k].cls, k < 3 ? "cabinet" : "drawer") << k;
