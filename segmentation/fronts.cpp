@@ -237,7 +237,7 @@ class LocalLevel {
 // border (a counter's edge or a chair in front is no handle). Out of the local level, a group's
 // cells stand `height` and three local spreads; cells within two of those that stand out less,
 // down to `rim_height` (by as much less as the spread is wide) and two spreads, belong to it too:
-// a knob's face stands about `height` out, so in noise only some of its cells reach that far.
+// a knob 3 cm across fills few cells wholly, and the cells it half fills fall short of `height`.
 std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height, double rim_height) {
   constexpr double kHandleSolidity = 0.2;
   const LocalLevel local(im);
@@ -299,45 +299,47 @@ struct EdgeEvidence {
   std::vector<bool> border, gap, edge;  // per cell; edge = border or gap
 };
 
-// Rows at the top and bottom of the occupied cells that lie off the plane as a whole: a counter
-// top's edge standing out over the fronts, a recessed plinth below them, which a band widened to
-// a camera's noise takes in. Each row's level is the median of its cells' mean offsets.
-void clearOffsetRows(const PlaneImage& im, double step, std::vector<bool>& occupied) {
+// Image rows [first, last] (t in cells).
+struct RowSpan {
+  int first = 0, last = -1;
+  bool contains(double t) const { return t >= first && t < last + 1; }
+};
+
+// The rows of a piece between those at its top and bottom that lie off the plane as a whole: a
+// counter top's edge standing out over the fronts, a recessed plinth below them, which a band
+// widened to a camera's noise takes in. Each row's level is the median of the mean offsets of
+// its cells on the plane; from each end, the innermost row within 15 of it that lies `step` off
+// the piece's level goes, with every row outside it (a row half on the edge and half on the
+// front lies between the two levels).
+RowSpan rowsOnPlane(const PlaneImage& im, double step) {
   constexpr int kLeastCells = 5, kMostRows = 15;
   std::vector<double> all;
   std::vector<std::optional<double>> row_level(im.height);
   for (int t = 0; t < im.height; ++t) {
     std::vector<double> row;
     for (int s = 0; s < im.width; ++s)
-      if (occupied[im.index(s, t)] && im.front_count[im.index(s, t)] >= 2) row.push_back(meanOffset(im, im.index(s, t)));
+      if (im.on[im.index(s, t)] > 0 && im.front_count[im.index(s, t)] >= 2) row.push_back(meanOffset(im, im.index(s, t)));
     all.insert(all.end(), row.begin(), row.end());
     if (int(row.size()) >= kLeastCells) row_level[t] = median(std::move(row));
   }
-  if (all.empty()) return;
+  RowSpan span{0, im.height - 1};
+  if (all.empty()) return span;
   const double level = median(std::move(all));
   const auto offRow = [&](int t) { return row_level[t] && std::abs(*row_level[t] - level) >= step; };
-  const auto clearRow = [&](int t) {
-    for (int s = 0; s < im.width; ++s) occupied[im.index(s, t)] = false;
-  };
   int bottom = 0, top = im.height - 1;
   while (bottom < im.height && !row_level[bottom]) ++bottom;
   while (top >= 0 && !row_level[top]) --top;
-  // The innermost row off the plane near each end, and every row outside it (a row half on the
-  // edge and half on the front lies between the two levels).
-  int last_off_bottom = -1, last_off_top = im.height;
   for (int t = bottom; t < std::min(top + 1, bottom + kMostRows); ++t)
-    if (offRow(t)) last_off_bottom = t;
-  for (int t = top; t > std::max(last_off_bottom, top - kMostRows); --t)
-    if (offRow(t)) last_off_top = t;
-  for (int t = 0; t <= last_off_bottom; ++t) clearRow(t);
-  for (int t = last_off_top; t < im.height; ++t) clearRow(t);
+    if (offRow(t)) span.first = t + 1;
+  for (int t = top; t > std::max(span.first - 1, top - kMostRows); --t)
+    if (offRow(t)) span.last = t - 1;
+  return span;
 }
 
 // Occupied cells: points on the plane or a handle, small holes (most neighbours occupied) closed.
-std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles, double step) {
+std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles, const RowSpan& rows) {
   std::vector<bool> occupied(im.on.size(), false);
-  for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0;
-  clearOffsetRows(im, step, occupied);
+  for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0 && rows.contains(double(c / im.width));
   for (const ImageHandle& h : handles)
     for (int t = int(h.extent.t0); t < int(h.extent.t1); ++t)
       for (int s = int(h.extent.s0); s < int(h.extent.s1); ++s) occupied[im.index(s, t)] = true;
@@ -700,8 +702,9 @@ DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<d
 
 std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
   const PlaneImage im = imageOf(cloud, piece, p);
+  const RowSpan rows = rowsOnPlane(im, p.handle_rim_height);
   const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height, p.handle_rim_height);
-  const std::vector<bool> occupied = occupancy(im, handles, p.handle_rim_height);
+  const std::vector<bool> occupied = occupancy(im, handles, rows);
   const EdgeEvidence edges = edgeEvidence(im, occupied, handles);
   // Border and gap points are fitted apart: the sparse gaps would otherwise wait behind the many
   // short segments of a ragged border.
