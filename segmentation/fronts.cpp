@@ -302,7 +302,7 @@ struct EdgeEvidence {
 // Image rows [first, last] (t in cells).
 struct RowSpan {
   int first = 0, last = -1;
-  bool contains(double t) const { return t >= first && t < last + 1; }
+  bool contains(int t) const { return t >= first && t <= last; }
 };
 
 // The rows of a piece between those at its top and bottom that lie off the plane as a whole: a
@@ -339,7 +339,7 @@ RowSpan rowsOnPlane(const PlaneImage& im, double step) {
 // Occupied cells: points on the plane or a handle, small holes (most neighbours occupied) closed.
 std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles, const RowSpan& rows) {
   std::vector<bool> occupied(im.on.size(), false);
-  for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0 && rows.contains(double(c / im.width));
+  for (std::size_t c = 0; c < occupied.size(); ++c) occupied[c] = im.on[c] > 0 && rows.contains(int(c) / im.width);
   for (const ImageHandle& h : handles)
     for (int t = int(h.extent.t0); t < int(h.extent.t1); ++t)
       for (int s = int(h.extent.s0); s < int(h.extent.s1); ++s) occupied[im.index(s, t)] = true;
@@ -702,7 +702,7 @@ DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<d
 
 std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
   const PlaneImage im = imageOf(cloud, piece, p);
-  const RowSpan rows = rowsOnPlane(im, p.handle_rim_height);
+  const RowSpan rows = rowsOnPlane(im, p.off_plane_row);
   const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height, p.handle_rim_height);
   const std::vector<bool> occupied = occupancy(im, handles, rows);
   const EdgeEvidence edges = edgeEvidence(im, occupied, handles);

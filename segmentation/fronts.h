@@ -46,6 +46,7 @@ struct FrontParams {
   double handle_rim_height = 0.010;  // ... and the cells around them that belong to it at least this far
   double handle_inset = 0.04;     // metres from a door's free edge to its handle's centre, typically
   double handle_tolerance = 0.02; // metres a handle may miss the middle of a drawer or a door's inset
+  double off_plane_row = 0.01;    // metres: rows at a piece's top or bottom this far off its level hold no front (a counter's edge, a plinth)
   double min_side_support = 0.5;  // share of a cut (or a side) that edge points must cover
   double min_fill = 0.6;          // share of a front's cells on the plane (or a handle), up to where the view of it ends
   double min_seen_share = 0.3;    // share of a front's whole rectangle that the scans saw
