@@ -17,6 +17,7 @@ struct PreparedCloud {
   Cloud points;    // voxel centroids with normals and curvature
   Cloud data;      // the feature points plus an even subset: what drives the iteration
   Cloud coarse;    // a coarser reduction for the global alignment's descriptors
+  std::vector<bool> border;  // of `points`: where the sensor's view of the surface ends
   double voxel = 0;
   double coarse_spacing = 0;        // median point spacing of `coarse`
   bool color = false;
@@ -72,7 +73,8 @@ Cloud selectDataPoints(const KnnIndex& index, const RegistrationParams& params) 
   return data;
 }
 
-IcpComponents makeComponents(const RegistrationParams& params, double voxel, bool color) {
+IcpComponents makeComponents(const RegistrationParams& params, const PreparedCloud& target, bool color) {
+  const double voxel = target.voxel;
   IcpComponents c;
   if (params.correspondence == CorrespondenceKind::Feature) {
     FeatureWeights w;
@@ -88,6 +90,7 @@ IcpComponents makeComponents(const RegistrationParams& params, double voxel, boo
     case RejectionKind::Distance: c.rejector = makeDistanceRejection(params.max_distance_in_voxels * voxel); break;
     case RejectionKind::Statistical: c.rejector = makeStatisticalRejection(voxel); break;
   }
+  if (params.reject_border_matches) c.rejector = makeBorderRejection(target.border, std::move(c.rejector));
   switch (params.estimator) {
     case EstimatorKind::Svd: c.estimator = makeSvdEstimator(); break;
     case EstimatorKind::PointToPlane: c.estimator = makePointToPlaneEstimator(); break;
@@ -182,7 +185,7 @@ RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& targ
   icp.max_iterations = params.max_iterations;
   icp.rotation_epsilon = params.rotation_epsilon;
   icp.translation_epsilon = params.translation_epsilon_in_voxels * voxel;
-  const IcpState state = match(target.points, source.data, makeComponents(params, voxel, source.color && target.color),
+  const IcpState state = match(target.points, source.data, makeComponents(params, target, source.color && target.color),
                                icp, Eigen::Isometry3d(start.transform));
   RegistrationResult r;
   r.transform = state.transform.matrix();
@@ -271,6 +274,12 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   normals.threads = params.threads;
   estimateNormals(prepared->points, normals);
   prepared->index = std::make_unique<KnnIndex>(prepared->points, params.threads);
+  if (params.reject_border_matches) {
+    BoundaryParams border;
+    border.neighbours = params.normal_neighbours;
+    border.threads = params.threads;
+    prepared->border = findBoundaryPoints(prepared->points, border);
+  }
   prepared->data = selectDataPoints(*prepared->index, params);
   const double coarse_voxel =
       voxel * std::max(1.0, std::sqrt(double(prepared->points.size()) / double(std::max<std::size_t>(1, params.global_points))));

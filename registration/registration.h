@@ -47,6 +47,9 @@ struct RegistrationParams {
   double normal_weight_in_voxels = 1.0;    // per unit of normal difference
   double curvature_weight_in_voxels = 3.0; // per unit of curvature
   RejectionKind rejection = RejectionKind::Statistical;
+  bool reject_border_matches = false;      // before that, drop matches onto the model's boundary points: unbiased
+                                           // from a good start, but the pull they exert is often all that
+                                           // corrects a start off along a featureless row (docs/benchmarks.md)
   double max_distance_in_voxels = 5;       // the distance rejector's limit
   EstimatorKind estimator = EstimatorKind::PointToPlane;
   RobustLoss loss = RobustLoss::Huber;

@@ -69,7 +69,30 @@ class StatisticalRejection : public CorrespondenceRejector {
   double max_distance_ = 0;
 };
 
+class BorderRejection : public CorrespondenceRejector {
+ public:
+  BorderRejection(std::vector<bool> model_border, std::unique_ptr<CorrespondenceRejector> then)
+      : border_(std::move(model_border)), then_(std::move(then)) {}
+  void reset() override { then_->reset(); }
+  void reject(Correspondences& c) override {
+    c.erase(std::remove_if(c.begin(), c.end(),
+                           [&](const Correspondence& m) { return m.target < border_.size() && border_[m.target]; }),
+            c.end());
+    then_->reject(c);
+  }
+  double maxDistance() const override { return then_->maxDistance(); }
+
+ private:
+  std::vector<bool> border_;
+  std::unique_ptr<CorrespondenceRejector> then_;
+};
+
 }  // namespace
+
+std::unique_ptr<CorrespondenceRejector> makeBorderRejection(std::vector<bool> model_border,
+                                                            std::unique_ptr<CorrespondenceRejector> then) {
+  return std::make_unique<BorderRejection>(std::move(model_border), std::move(then));
+}
 
 std::unique_ptr<CorrespondenceRejector> makeNoRejection() { return std::make_unique<NoRejection>(); }
 

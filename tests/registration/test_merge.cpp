@@ -132,8 +132,9 @@ TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
 // A small simulated session of `views` views along the cabinet row (again with `open_fronts`
 // opened, when any).
 void simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts,
-                   int views = 3) {
+                   int views = 3, unsigned seed = 1) {
   sim::SimulationParams simulation;
+  simulation.kitchen.seed = simulation.seed = seed;
   simulation.sensor.columns = columns;
   simulation.sensor.rows = rows;
   simulation.views = views;
@@ -157,6 +158,26 @@ TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
     EXPECT_LT(truth::rotationErrorDegrees(est, tru), 1.0) << i;
     EXPECT_LT(truth::translationError(est, tru), 0.05) << i;
   }
+}
+
+TEST(Merge, MatchesOntoTheBorderOfAViewDoNotShortenTheStepToTheNext) {
+  // Scan 1 sees the row beyond the end of scan 0's view. Matched to the points along that end,
+  // those parts pull it back towards scan 0 by 26 mm although it starts at the true pose; with
+  // the matches onto border points dropped it stays within 1.3 mm.
+  test::ScratchDir dir;
+  simulateViews(dir, 320, 240, false, {}, 8, 2);
+  const Session session = readSession(dir.path());
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const Eigen::Matrix4d step = (poseFromJson(truth["scans"][0]["pose"], "truth").inverse() *
+                                poseFromJson(truth["scans"][1]["pose"], "truth")).matrix();
+  const CloudData target = loadScan(session.scans[0]).data, source = loadScan(session.scans[1]).data;
+  RegistrationParams params;
+  const RegistrationResult kept = registerClouds(source, target, params, step);
+  params.reject_border_matches = true;
+  const RegistrationResult dropped = registerClouds(source, target, params, step);
+  EXPECT_EQ(dropped.status, RegistrationStatus::Ok);
+  EXPECT_LT(truth::translationError(dropped.transform, step), 0.01);
+  EXPECT_LT(truth::translationError(dropped.transform, step), 0.5 * truth::translationError(kept.transform, step));
 }
 
 TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {

@@ -129,6 +129,18 @@ TEST(Rejection, StatisticalRejectionDropsFarMatchesAndKeepsCloseOnes) {
   EXPECT_LT(rejector->maxDistance(), 0.05);
 }
 
+TEST(Rejection, BorderRejectionDropsMatchesOntoBorderPointsBeforeTheNextRule) {
+  Correspondences c;
+  for (std::uint32_t i = 0; i < 100; ++i) c.push_back({i, i, i == 99 ? 0.5f : 0.001f});  // the last one far off
+  std::vector<bool> border(100, false);
+  for (std::uint32_t i = 0; i < 100; i += 10) border[i] = true;
+  const auto rejector = makeBorderRejection(border, makeDistanceRejection(0.1));
+  rejector->reject(c);
+  ASSERT_EQ(c.size(), 89u);
+  for (const Correspondence& m : c) EXPECT_FALSE(border[m.target] || m.target == 99) << m.target;
+  EXPECT_DOUBLE_EQ(rejector->maxDistance(), 0.1);
+}
+
 TEST(Correspondence, NdSearchWithoutExtraWeightsMatchesTheNearestPoint) {
   const Cloud model = bumpySheet(25, 0.01f);
   const Cloud query = truth::transformed(model, smallMotion(3, {1, 1, 0}, {0.004, 0.003, 0.002}));
@@ -224,7 +236,7 @@ TEST_P(RegistrationPolicies, ConvergeOnTheBunnyFromANearStart) {
   p.correspondence = std::get<1>(GetParam());
   const Eigen::Matrix4d start = smallMotion(5, {1, -1, 2}, {0.005, -0.003, 0.004}) * bunny().truth;
   const RegistrationResult r = registerClouds(bunny().source, bunny().target, p, start);
-  EXPECT_EQ(r.status, RegistrationStatus::Ok);
+  EXPECT_EQ(r.status, RegistrationStatus::Ok) << r.iterations << " iterations";
   EXPECT_LT(truth::rotationErrorDegrees(r.transform, bunny().truth), 0.3);
   EXPECT_LT(truth::translationError(r.transform, bunny().truth), 0.001);
 }
