@@ -35,6 +35,8 @@ void addResampleCommand(CLI::App& app, Run& run) {
   sub->add_option("--hole-angle-gap", p.hole_angle_gap, "Largest angle gap (radians) around a filled point")->capture_default_str();
   sub->add_option("--inlier-distance", p.inlier_distance, "WRANSAC inlier band in metres (0: h / 2)")->capture_default_str();
   sub->add_option("--weight-stddev", p.weight_stddev_multiplier, "k in h = mu + k sigma")->capture_default_str();
+  sub->add_option("--min-density-share", p.min_density_share,
+                  "Drop guesses with fewer neighbours than a surface of this share of the median density gives (0: off)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {

@@ -57,6 +57,7 @@ struct Settings {  // the parameters in normalised units
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
+  double min_neighbours_per_area = 0;  // fewer neighbours within r than this times r^2: a clump of outliers
   bool normals;
   Eigen::Vector3d viewpoint;
 };
@@ -194,7 +195,10 @@ class LocalSurface {
   Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
     Projection out;
     index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
-    if (idx_.size() < 3) return out;
+    // Fewer neighbours than a surface of min_density_share of the typical density would give: a
+    // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
+    // (and hole filling would grow on).
+    if (idx_.size() < 3 || double(idx_.size()) < s_.min_neighbours_per_area * radius * radius) return out;
     offsets_.resize(idx_.size());
     gaussian_.resize(idx_.size());
     weights_.resize(idx_.size());
@@ -473,12 +477,14 @@ class Resampler {
 
 // Every point's count of neighbours within `radius` relative to the typical (median) count; all
 // 1 when `radius` is 0.
-std::vector<float> relativeDensities(const KnnIndex& index, double radius, int threads) {
+// `typical` receives that median count (0 when `radius` is 0).
+std::vector<float> relativeDensities(const KnnIndex& index, double radius, int threads, float& typical) {
   std::vector<float> count(index.size(), 1.0f);
+  typical = 0;
   if (!(radius > 0)) return count;
   forEachNeighbourhood(index, 0, static_cast<float>(radius), threads, "RMLS density",
                        [&count](std::size_t i, const std::uint32_t*, const float*, std::size_t n) { count[i] = float(std::max<std::size_t>(1, n)); });
-  const float typical = median(count);
+  typical = median(count);
   for (float& c : count) c /= typical;
   return count;
 }
@@ -516,12 +522,16 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   Cloud unit = input.cloud;
   for (Point& p : unit) p.getVector3fMap() = norm.toUnit(p.getVector3fMap().cast<double>()).cast<float>();
   const KnnIndex index(unit, params.threads);
-  const Settings s = settingsFor(params, norm, weightFactor(index, params), input);
+  Settings s = settingsFor(params, norm, weightFactor(index, params), input);
   result.h = s.h * norm.scale;
   result.radius = s.radius * norm.scale;
   result.inlier_distance = s.inlier_distance * norm.scale;
 
-  const std::vector<float> relative_density = relativeDensities(index, params.density_radius_in_h * s.h, params.threads);
+  float typical_count = 0;
+  const double density_radius = params.density_radius_in_h * s.h;
+  const std::vector<float> relative_density = relativeDensities(index, density_radius, params.threads, typical_count);
+  // A surface of typical density puts about typical_count (r / density_radius)^2 points within r.
+  if (typical_count > 0) s.min_neighbours_per_area = params.min_density_share * typical_count / (density_radius * density_radius);
   Resampler resampler(unit, index, relative_density, s, params);
   std::vector<Eigen::Vector3d> centroids;
   const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);

@@ -26,7 +26,8 @@
 //    clump or Tukey weights) is used where almost no weight falls outside the band, or where
 //    the robust fit's height agrees with it within the noise (`consistency_in_errors` of its
 //    standard errors): outliers that matter pull it farther. Guesses with too little support,
-//    or too far from their surface (isolated outliers), are dropped.
+//    too few neighbours for the cloud's density (a few sparse outliers together), or too far
+//    from their surface (isolated outliers), are dropped.
 #include <cstddef>
 #include <cstdint>
 
@@ -49,6 +50,8 @@ struct RmlsParams {
   double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
+  double min_density_share = 0.1;   // fewer neighbours than a surface this share of the cloud's median density
+                                    // would give: the guess is dropped (clumps of sparse outliers; 0: off)
   double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed)
   int robust_iterations = 2;        // Tukey reweightings of the robust polynomial fit (0: plain weighted LSQ of the inliers)
   double tukey_cutoff_sigmas = 2.5;  // Tukey's biweight gives no weight to residuals beyond this many robust sigmas

@@ -4,7 +4,10 @@
 
 #include "core/errors.h"
 #include "resampling/rmls.h"
+#include "simulation/mesh_io.h"
+#include "simulation/mesh_surface.h"
 #include "simulation/surfaces.h"
+#include "tests/support/test_support.h"
 
 namespace kitchenmap {
 namespace {
@@ -61,12 +64,12 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
   EXPECT_LT(robust.rms, 1.01 * plain.rms);
 }
 
-// Every point that hole filling added (the output's last ones) lies on the surface: nothing was
-// grown off it.
-void expectFilledPointsOn(const AnalyticSurface& surface, const RmlsResult& r) {
+// Every point that hole filling added (the output's last ones) lies on the surface, within
+// `tolerance` metres: nothing was grown off it.
+void expectFilledPointsOn(const AnalyticSurface& surface, const RmlsResult& r, double tolerance = 0.003) {
   ASSERT_LE(r.hole_points, r.cloud.size());
   for (std::size_t i = r.cloud.size() - r.hole_points; i < r.cloud.size(); ++i)
-    EXPECT_LT(surface.distance(r.cloud.cloud[i].getVector3fMap().cast<double>()), 0.003) << "filled point " << i;
+    EXPECT_LT(surface.distance(r.cloud.cloud[i].getVector3fMap().cast<double>()), tolerance) << "filled point " << i;
 }
 
 // Sparse outliers beyond a patch's border must not "surround" a fill candidate there.
@@ -78,6 +81,28 @@ TEST(Rmls, SparseOutliersDoNotLetHoleFillingPastTheBorder) {
   RmlsParams p;
   p.step = 0.005;
   expectFilledPointsOn(*plane, resampleRmls(fromCloud(input.cloud), p));
+}
+
+// Around a small object the sparse outliers (uniform in its bounding box + 5 cm) are dense enough
+// that a dozen of them can fall within one neighbourhood: the adaptive WRANSAC band took them for
+// a surface, and hole filling grew sheets on them 2-4 cm off the box (RMS 29 mm of 117 filled
+// points). Such neighbourhoods hold a few percent of the points a surface of the cloud's density gives.
+TEST(Rmls, ClumpsOfSparseOutliersAroundASmallObjectAreNotTakenForSurface) {
+  const auto box = sim::makeMeshSurface(sim::readMeshStanding(test::sharedData("meshes/box/003_cracker_box.obj")), "box");
+  SurfaceSampling s;
+  s.sparse_outliers = 0.10;
+  const SampledSurface input = sampleSurface(*box, s);
+  RmlsParams p;
+  p.step = 0.005;
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
+  expectFilledPointsOn(*box, r, p.step);  // at the box's edges a filled point may round the corner a little
+  p.min_density_share = 0;
+  const RmlsResult unchecked = resampleRmls(fromCloud(input.cloud), p);
+  const double rms = measureAgainst(*box, r.cloud.cloud, {}, 0).rms;
+  EXPECT_LT(rms, 0.5 * measureAgainst(*box, unchecked.cloud.cloud, {}, 0).rms);
+  EXPECT_LT(rms, 0.0015);
+  // The surface is still covered.
+  EXPECT_GT(measureAgainst(*box, r.cloud.cloud, referencePoints(*box, 0.003, 2), 2 * p.step).coverage, 0.99);
 }
 
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
