@@ -17,7 +17,7 @@ struct PreparedCloud {
   Cloud points;    // voxel centroids with normals and curvature
   Cloud data;      // the feature points plus an even subset: what drives the iteration
   Cloud coarse;    // a coarser reduction for the global alignment's descriptors
-  std::vector<bool> border;  // of `points`: where the sensor's view of the surface ends
+  std::vector<bool> border;  // of `points`, where the sensor's view of the surface ends; only with reject_border_matches
   double voxel = 0;
   double coarse_spacing = 0;        // median point spacing of `coarse`
   bool color = false;
