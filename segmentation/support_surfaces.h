@@ -39,6 +39,11 @@ struct SupportScene {
   std::vector<SupportSurface> others;     // other horizontal pieces outside the table band
 };
 
+// Signed height of `p` above the surface's plane.
+inline double heightAbove(const SupportSurface& surface, const Eigen::Vector3d& p) {
+  return surface.plane.head<3>().dot(p) + surface.plane[3];
+}
+
 // Needs normals. Every horizontal piece of at least min_area, by falling area (height: the
 // plane's offset along up).
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& params);

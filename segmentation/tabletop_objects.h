@@ -1,7 +1,8 @@
 #pragma once
 // Objects standing on a support surface: the points above its outline, from where its noise ends
 // up to a height limit, clustered by Euclidean distance, each cluster kept when it touches the
-// surface and cut where touching objects meet (concave_split.h).
+// surface and cut where touching objects meet (concave_split.h); and flat objects lower than
+// where the others begin (flat_objects.h).
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct ObjectParams {
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;
   double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
+  double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
   ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
 };
 
@@ -33,6 +35,9 @@ struct ObjectCandidate {
   Eigen::AlignedBox3d bbox;
   std::size_t surface = 0;            // index into the surfaces searched
 };
+
+// The object of these cloud points on surface number `surface`.
+ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface);
 
 // `taken` (empty, or one flag per point): points that are known to be something else (a wall
 // behind a counter), which no object holds.

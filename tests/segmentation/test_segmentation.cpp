@@ -101,9 +101,9 @@ TEST(Segmentation, OsdTableTopScenes) {
                 s.table_iou, s.matched, s.segments, s.over, s.under);
   }
   std::printf("segments matched %zu of %zu, over-segmented %zu, under-segmented objects %zu\n", matched, segments, over, under);
-  // The floor is 90%; this guards what works against regressions (20 of 26 since
-  // touching objects are cut at concave folds; 14 before).
-  EXPECT_GE(double(matched) / double(segments), 0.7);
+  // The floor: 24 of 26 since flat objects are found by their tops (22 before; 14
+  // before touching objects were cut at concave folds).
+  EXPECT_GE(double(matched) / double(segments), 0.9);
 }
 
 }  // namespace

@@ -138,5 +138,24 @@ TEST(TabletopObjects, TouchingBoxesSideBySideAreTwoObjects) {
   expectOneObjectPerPlacedObject(view, 2);
 }
 
+// A book 1 cm thick ends below where objects begin (1.5 cm here); it is found by its top, and the
+// foot of the can touching it, whose side faces sideways, does not join it.
+TEST(TabletopObjects, AFlatBookBesideACanIsItsOwnObject) {
+  Random random(16, 0);
+  const TableView view = viewOfTable({{sim::makeBox({0.16, 0.22, 0.01}), {-0.08, 0, 0.755}},
+                                      {sim::makeCylinder(0.035, 0.12), {0.035, 0, 0.75}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+}
+
+// A flat part that holds the whole of an object standing on it is what that object stands on.
+// (The mug stands at the back, so that the book's top is seen in one piece: a top cut in two by
+// what stands on it comes out as two flat objects.)
+TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
+  Random random(17, 0);
+  const TableView view = viewOfTable({{sim::makeBox({0.16, 0.22, 0.012}), {0, 0, 0.756}},
+                                      {makeKitchenware("mug", random), {0.0, 0.06, 0.762}}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+}
+
 }  // namespace
 }  // namespace kitchenmap
