@@ -182,9 +182,12 @@ nlohmann::json scoreTables(const nlohmann::json& truth, const nlohmann::json& fu
 
 nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& objects, const Eigen::Isometry3d& t,
                             const EvaluationParams& p) {
-  std::size_t matched = 0, correct = 0;
+  std::size_t matched = 0, correct = 0, seen = 0, matched_seen = 0;
   std::vector<char> used(objects.size(), 0);
   for (const auto& g : truth.at("objects")) {
+    // Ground truths written before objects had a count of the points seen on them count all.
+    const bool is_seen = g.value("seen_points", p.min_object_points) >= p.min_object_points;
+    seen += is_seen;
     const Eigen::Vector3d gc = vectorFromJson(g.at("centroid"));
     std::optional<std::size_t> best;
     double best_distance = p.max_object_distance;
@@ -196,9 +199,10 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
     if (!best) continue;
     used[*best] = 1;
     ++matched;
+    matched_seen += is_seen;
     correct += objects[*best].value("class", "") == g.at("class").get<std::string>();
   }
-  return {{"object_recall", share(matched, truth.at("objects").size())}, {"object_class_accuracy", share(correct, matched)}};
+  return {{"objects_seen", seen}, {"object_recall", share(matched_seen, seen)}, {"object_class_accuracy", share(correct, matched)}};
 }
 
 // The true obstacles (chairs, table legs) against the map's: a map obstacle hits a true one when

@@ -2,7 +2,8 @@
 // Scores a semantic map (or a segments.json, formats.md section 2) against a simulator ground
 // truth (docs/ground_truth.md): fronts matched at in-plane rectangle IoU >= 0.5 (recall over the
 // fronts the scans saw at least half of), door/drawer and articulation accuracy (also over the
-// fronts the session opened), corner error, tables, objects (centroid within 5 cm), obstacles
+// fronts the session opened), corner error, tables, objects (centroid within 5 cm; recall over the
+// objects the scans hit often enough), obstacles
 // (box centre within the true box) and, where the map has scans, the registration error per
 // scan. A map not in the world frame is aligned to it first from its fronts.
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@ struct EvaluationParams {
   double max_object_distance = 0.05;  // m between centroids
   double obstacle_margin = 0.10;      // m around a true obstacle's box that a map obstacle's centre may miss it by
   int min_obstacle_points = 200;      // true obstacles the closed-state scans hit less often do not count against recall
+  int min_object_points = 100;        // likewise true objects (a mug behind a bottle in every view)
 };
 
 // Returns the scores as one JSON object (see docs/ground_truth.md for the keys).

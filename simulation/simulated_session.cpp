@@ -191,7 +191,8 @@ SimulationSummary simulateSession(const SimulationParams& params, const std::str
   if (states.size() > 1)
     for (std::size_t f = 0; f < states[1].fronts.size(); ++f) truth["fronts"][f]["open_in_state_open"] = states[1].fronts[f].open;
   for (std::size_t f = 0; f < states[0].fronts.size(); ++f) truth["fronts"][f]["visible_share"] = visibility.share(f);
-  for (auto& o : truth["obstacles"]) o["seen_points"] = seen_points[o["part"].get<int>()];
+  for (const char* kind : {"obstacles", "objects"})
+    for (auto& o : truth[kind]) o["seen_points"] = seen_points[o["part"].get<int>()];
   writeFileAtomically((fs::path(out_dir) / "ground_truth.json").string(), [&](std::ostream& o) { o << truth.dump(1) << '\n'; });
   writeFileAtomically((fs::path(out_dir) / "session.json").string(), [&](std::ostream& o) { o << session.dump(2) << '\n'; });
   summary.views = files.size();

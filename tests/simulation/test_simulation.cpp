@@ -245,5 +245,22 @@ TEST(Evaluate, AShiftedFrontStopsMatching) {
   EXPECT_LT(s["front_recall"].get<double>(), 1.0);
 }
 
+// Recall counts the objects the scans hit at least min_object_points times, as it counts the
+// fronts they saw: a mug behind a bottle in every view is no miss; a seen one is.
+TEST(Evaluate, AnObjectTheScansDidNotSeeIsNoMiss) {
+  nlohmann::json truth = simulatedTruth();
+  ASSERT_GE(truth["objects"].size(), 2u);
+  for (auto& o : truth["objects"]) o["seen_points"] = 1000;
+  truth["objects"][0]["seen_points"] = 20;
+  nlohmann::json map = perfectMap(truth);
+  map["objects"].erase(0);
+  nlohmann::json s = evaluateMap(truth, map, "map");
+  EXPECT_EQ(s["objects_seen"].get<std::size_t>(), truth["objects"].size() - 1);
+  EXPECT_DOUBLE_EQ(s["object_recall"].get<double>(), 1.0);
+  map["objects"].erase(0);
+  s = evaluateMap(truth, map, "map");
+  EXPECT_DOUBLE_EQ(s["object_recall"].get<double>(), 1.0 - 1.0 / double(truth["objects"].size() - 1));
+}
+
 }  // namespace
 }  // namespace kitchenmap::sim
