@@ -7,6 +7,7 @@
 #include "segmentation/clusters.h"
 #include "segmentation/concave_split.h"
 #include "segmentation/flat_objects.h"
+#include "segmentation/object_extent.h"
 
 namespace kitchenmap {
 namespace {
@@ -74,6 +75,11 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
         if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, origin), s));
     }
     addFlatObjects(cloud, surfaces[s], s, FlatBand{noise_height, min_height}, params, threads, taken, on_surface);
+    for (ObjectCandidate& o : on_surface) {
+      const ObjectExtent extent = objectExtent(cloud, o.points, surfaces[s].plane, params.extent);
+      o.centroid = extent.centre;
+      o.bbox = extent.bbox;
+    }
     objects.insert(objects.end(), on_surface.begin(), on_surface.end());
   }
   return objects;

@@ -10,6 +10,7 @@
 
 #include "core/cloud.h"
 #include "segmentation/concave_split.h"
+#include "segmentation/object_extent.h"
 #include "segmentation/support_surfaces.h"
 
 namespace kitchenmap {
@@ -27,16 +28,19 @@ struct ObjectParams {
   double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
   double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
   ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
+  ExtentParams extent;             // each object's centre and box from the part seen
 };
 
 struct ObjectCandidate {
   std::vector<std::uint32_t> points;  // indices into the cloud, ascending
+  // The whole object's, as far as the part seen tells (object_extent.h): not the mean of the
+  // points seen, which lies towards the sensor.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::AlignedBox3d bbox;
   std::size_t surface = 0;            // index into the surfaces searched
 };
 
-// The object of these cloud points on surface number `surface`.
+// The object of these cloud points on surface number `surface`, its centroid and bbox theirs.
 ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface);
 
 // `taken` (empty, or one flag per point): points that are known to be something else (a wall

@@ -157,5 +157,25 @@ TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
   expectOneObjectPerPlacedObject(view, 2);
 }
 
+// The sensor sees the front of a can and the top and front of a box. Each object's centre is the
+// middle of the whole (a can's axis), halfway up, where the mean of its points seen lies a
+// centimetre or more towards the sensor; the can's box reaches round its circle.
+TEST(TabletopObjects, AnObjectsCentreIsTheMiddleOfTheWholeNotOfWhatIsSeen) {
+  Random random(18, 0);
+  const Eigen::Vector3d can(0.15, 0.05, 0.75), box(-0.05, 0.0, 0.80);
+  const TableView view = viewOfTable({{sim::makeCylinder(0.035, 0.12), can}, {sim::makeBox({0.12, 0.08, 0.10}), box}}, random);
+  expectOneObjectPerPlacedObject(view, 2);
+  for (const ObjectCandidate& o : view.objects) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::uint32_t i : o.points) mean += view.cloud[i].getVector3fMap().cast<double>() / double(o.points.size());
+    const bool is_can = view.part[o.points.front()] == 1;
+    const Eigen::Vector3d truth = is_can ? Eigen::Vector3d(can + Eigen::Vector3d(0, 0, 0.06)) : box;
+    EXPECT_GT((mean - truth).head<2>().norm(), 0.01) << (is_can ? "can" : "box");
+    EXPECT_LT((o.centroid - truth).head<2>().norm(), is_can ? 0.004 : 0.01) << (is_can ? "can" : "box");
+    EXPECT_NEAR(o.centroid.z(), truth.z(), 0.005);
+    if (is_can) EXPECT_NEAR(o.bbox.sizes().x(), 0.07, 0.006);
+  }
+}
+
 }  // namespace
 }  // namespace kitchenmap
