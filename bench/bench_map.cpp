@@ -65,12 +65,12 @@ void runOne(int views, const Options& o, const std::string& dir) {
       worst_translation = std::max(worst_translation, scan["translation_mm"].get<double>());
   std::printf("  %2d scans %7.0fk points/scan  %6.1f s (%.2f s/scan)  peak %5.0f MB  left out %zu  worst scan %.0f mm  "
               "fronts recall %.2f precision %.2f  opened %.0f (articulation %.2f)  tables %.2f (height error %.1f mm)  "
-              "objects recall %.2f class %.2f  obstacles recall %.2f precision %.2f\n",
+              "objects recall %.2f precision %.2f class %.2f  obstacles recall %.2f precision %.2f\n",
               int(simulated.views), double(simulated.points) / double(simulated.views) / 1000, seconds,
               seconds / double(simulated.views), usage.ru_maxrss / 1024.0, r.left_out.size(),
               worst_translation, figure("front_recall"), figure("front_precision"), figure("opened_matched"),
               figure("opened_articulation_accuracy"), figure("table_recall"), 1000 * figure("table_height_error"),
-              figure("object_recall"), figure("object_class_accuracy"), figure("obstacle_recall"), figure("obstacle_precision"));
+              figure("object_recall"), figure("object_precision"), figure("object_class_accuracy"), figure("obstacle_recall"), figure("obstacle_precision"));
   std::fflush(stdout);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "core/random.h"
@@ -222,6 +223,20 @@ bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vec
   for (std::size_t i = 0; i < outline.size(); ++i)
     if (cross2(basis.project(outline[i]), basis.project(outline[(i + 1) % outline.size()]), q) < 0) return false;
   return true;
+}
+
+double distanceOutsideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up, const Eigen::Vector3d& p) {
+  if (outline.empty()) return std::numeric_limits<double>::infinity();
+  if (insideOutline(outline, up, p)) return 0;
+  const PlaneBasis basis(up);
+  const Eigen::Vector2d q = basis.project(p);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d a = basis.project(outline[i]), b = basis.project(outline[(i + 1) % outline.size()]);
+    const double t = (b - a).squaredNorm() > 0 ? std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0) : 0.0;
+    nearest = std::min(nearest, (a + t * (b - a) - q).norm());
+  }
+  return nearest;
 }
 
 }  // namespace kitchenmap

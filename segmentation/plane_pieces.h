@@ -50,4 +50,7 @@ std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vect
 // Whether `p` projected along `normal` falls inside the convex outline.
 bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& normal, const Eigen::Vector3d& p);
 
+// How far `p` projected along `normal` lies outside the convex outline (0 inside).
+double distanceOutsideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& normal, const Eigen::Vector3d& p);
+
 }  // namespace kitchenmap

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "core/knn.h"
 #include "core/statistics.h"
 #include "segmentation/clusters.h"
 #include "segmentation/concave_split.h"
 #include "segmentation/flat_objects.h"
 #include "segmentation/object_extent.h"
+#include "segmentation/plane_pieces.h"
 
 namespace kitchenmap {
 namespace {
@@ -43,36 +46,90 @@ ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, 
   return o;
 }
 
+namespace {
+
+// The points that may stand on a surface: above where objects begin, up to max_height, over its
+// outline or up to edge_margin beyond it (a sensor looking across a table often misses its front
+// strip, and so what stands there lies beyond the outline of the top it saw). Beyond the outline
+// it also keeps, flattened onto the surface, the points below it, with which whatever rises past
+// the edge (a chair's back) continues downwards.
+struct StandingSpace {
+  Cloud above;
+  std::vector<std::uint32_t> origin;
+  std::vector<double> height;
+  std::vector<char> beyond;  // per point of `above`: outside the outline
+  Cloud under;               // below the surface beyond its outline, flattened onto it
+};
+
+StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, double min_height, const ObjectParams& params,
+                            const std::vector<char>& taken) {
+  const Eigen::Vector3d up = surface.plane.head<3>();
+  StandingSpace space;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    if (!taken.empty() && taken[i]) continue;
+    const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+    const double h = heightAbove(surface, p);
+    if (h > params.max_height || h < -params.under_depth) continue;
+    const double outside = distanceOutsideOutline(surface.polygon, up, p);
+    if (outside > params.edge_margin + params.cluster_distance) continue;
+    if (h < -min_height && outside > 0) {
+      Point flat = cloud[i];
+      flat.getVector3fMap() = (p - h * up).cast<float>();
+      space.under.push_back(flat);
+    }
+    if (h <= min_height || outside > params.edge_margin) continue;
+    space.above.push_back(cloud[i]);
+    space.origin.push_back(i);
+    space.height.push_back(h);
+    space.beyond.push_back(outside > 0);
+  }
+  return space;
+}
+
+// Whether a cluster reaching beyond the outline goes on below the surface there: more than
+// half of its points beyond have a point below within a cluster distance.
+bool continuesBelow(const StandingSpace& space, const KnnIndex* under, const std::vector<std::uint32_t>& cluster,
+                    const SupportSurface& surface, const ObjectParams& params) {
+  if (!under) return false;
+  const Eigen::Vector3d up = surface.plane.head<3>();
+  std::size_t beyond = 0, over_something = 0;
+  std::vector<std::uint32_t> near;
+  std::vector<float> squared;
+  for (std::uint32_t k : cluster) {
+    if (!space.beyond[k]) continue;
+    ++beyond;
+    const Eigen::Vector3d p = space.above[k].getVector3fMap().cast<double>();
+    under->nearest((p - space.height[k] * up).cast<float>(), 1, near, squared);
+    over_something += !near.empty() && squared[0] <= params.cluster_distance * params.cluster_distance;
+  }
+  return 2 * over_something > beyond;
+}
+
+}  // namespace
+
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
                                            const ObjectParams& params, int threads, const std::vector<char>& taken) {
   std::vector<ObjectCandidate> objects;
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
-    const Eigen::Vector3d up = surfaces[s].plane.head<3>();
     // Where the surface ends and what stands on it begins: its noise, within [lowest_min_height,
     // min_height]. A fixed 3 cm loses every plate and the bottom of every object; a band as thin
     // as the noise allows keeps them.
     const double noise_height = noiseHeight(cloud, surfaces[s], params);
     const double min_height = std::clamp(noise_height, params.lowest_min_height, params.min_height);
-    Cloud above;
-    std::vector<std::uint32_t> origin;
-    std::vector<double> height;
-    for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-      if (!taken.empty() && taken[i]) continue;
-      const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
-      const double h = heightAbove(surfaces[s], p);
-      if (h <= min_height || h > params.max_height || !insideOutline(surfaces[s].polygon, up, p)) continue;
-      above.push_back(cloud[i]);
-      origin.push_back(i);
-      height.push_back(h);
-    }
+    const StandingSpace space = standingSpace(cloud, surfaces[s], min_height, params, taken);
+    const std::unique_ptr<KnnIndex> under = space.under.empty() ? nullptr : std::make_unique<KnnIndex>(space.under, threads);
     std::vector<ObjectCandidate> on_surface;
-    for (const auto& cluster : euclideanClusters(above, params.cluster_distance, threads)) {
+    for (const auto& cluster : euclideanClusters(space.above, params.cluster_distance, threads)) {
       if (cluster.size() < params.min_points) continue;
       double lowest = 1e300;
-      for (std::uint32_t k : cluster) lowest = std::min(lowest, height[k]);
-      if (lowest > params.contact_distance) continue;  // floating: not standing on the surface
-      for (const auto& part : splitAtConcaveFolds(above, cluster, params.split))
-        if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, origin), s));
+      for (std::uint32_t k : cluster) lowest = std::min(lowest, space.height[k]);
+      const std::size_t beyond = std::count_if(cluster.begin(), cluster.end(), [&](std::uint32_t k) { return space.beyond[k]; });
+      // Floating: not standing on the surface. Beyond the outline the foot of what stands there
+      // is as unseen as the surface is.
+      if (lowest > (2 * beyond > cluster.size() ? params.edge_contact_distance : params.contact_distance)) continue;
+      if (beyond > 0 && continuesBelow(space, under.get(), cluster, surfaces[s], params)) continue;
+      for (const auto& part : splitAtConcaveFolds(space.above, cluster, params.split))
+        if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, space.origin), s));
     }
     addFlatObjects(cloud, surfaces[s], s, FlatBand{noise_height, min_height}, params, threads, taken, on_surface);
     for (ObjectCandidate& o : on_surface) {
@@ -86,4 +143,3 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
 }
 
 }  // namespace kitchenmap
-

@@ -1,8 +1,9 @@
 #pragma once
-// Objects standing on a support surface: the points above its outline, from where its noise ends
-// up to a height limit, clustered by Euclidean distance, each cluster kept when it touches the
-// surface and cut where touching objects meet (concave_split.h); and flat objects lower than
-// where the others begin (flat_objects.h).
+// Objects standing on a support surface: the points above its outline (or a little beyond, where
+// nothing goes on below it), from where its noise ends up to a height limit, clustered by
+// Euclidean distance, each cluster kept when it touches the surface and cut where touching
+// objects meet (concave_split.h); and flat objects lower than where the others begin
+// (flat_objects.h).
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct ObjectParams {
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;
   double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
+  // Metres beyond the surface's outline that objects may stand (a sensor looking across a table
+  // misses its front strip), unless they go on below the surface there, down to under_depth.
+  // An object mostly beyond it may begin up to edge_contact_distance high: its foot is as unseen
+  // as the strip.
+  double edge_margin = 0.10;
+  double under_depth = 0.30;
+  double edge_contact_distance = 0.10;
   double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
   ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
   ExtentParams extent;             // each object's centre and box from the part seen

@@ -202,7 +202,11 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
     matched_seen += is_seen;
     correct += objects[*best].value("class", "") == g.at("class").get<std::string>();
   }
-  return {{"objects_seen", seen}, {"object_recall", share(matched_seen, seen)}, {"object_class_accuracy", share(correct, matched)}};
+  return {{"objects_seen", seen},
+          {"objects_mapped", objects.size()},
+          {"object_recall", share(matched_seen, seen)},
+          {"object_precision", share(matched, objects.size())},
+          {"object_class_accuracy", share(correct, matched)}};
 }
 
 // The true obstacles (chairs, table legs) against the map's: a map obstacle hits a true one when

@@ -26,8 +26,10 @@ struct TableView {
 };
 
 // A 60 x 60 cm table top at 0.75 m under the given objects, seen by a sensor 1 m in front and
-// 0.7 m above it, rays about 1.3 mm apart at the objects, 1 mm range noise; the objects found.
-TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random) {
+// 0.7 m above it, rays about 1.3 mm apart at the objects, 1 mm range noise; the objects found on
+// the table's outline from `outline_front` (y) back.
+TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random,
+                      double outline_front = -0.3) {
   sim::TriangleMesh scene;
   scene.append(sim::makeBox({0.6, 0.6, 0.02}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.74)), 0);
   for (std::size_t k = 0; k < objects.size(); ++k)
@@ -56,7 +58,7 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   for (std::uint32_t i = 0; i < view.cloud.size(); ++i)
     if (view.part[i] == 0 && std::abs(view.cloud[i].z - 0.75) < 0.01) table.points.push_back(i);
   table.plane = Eigen::Vector4d(0, 0, 1, -0.75);
-  table.polygon = {{-0.3, -0.3, 0.75}, {0.3, -0.3, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
+  table.polygon = {{-0.3, outline_front, 0.75}, {0.3, outline_front, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
   view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{});
   return view;
 }
@@ -157,6 +159,20 @@ TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
   expectOneObjectPerPlacedObject(view, 2);
 }
 
+// A sensor looking across a table often misses its front strip, and the table's outline ends
+// short of what stands there. A mug there is still an object; a chair's back rising past the
+// table's edge, which goes on below the table top, is not.
+TEST(TabletopObjects, AMugBeyondTheOutlineIsAnObjectAChairBackIsNot) {
+  Random random(19, 0);
+  const TableView view = viewOfTable({{makeKitchenware("mug", random), {0.1, -0.24, 0.75}},
+                                      {sim::makeBox({0.4, 0.02, 0.45}), {-0.1, -0.315, 0.625}}}, random, -0.22);
+  ASSERT_EQ(view.objects.size(), 1u);
+  std::size_t of_mug = 0;
+  for (std::uint32_t i : view.objects[0].points) of_mug += view.part[i] == 1;
+  EXPECT_GE(double(of_mug), 0.95 * double(view.objects[0].points.size()));
+  EXPECT_NEAR(view.objects[0].centroid.y(), -0.24, 0.01);
+}
+
 // The sensor sees the front of a can and the top and front of a box. Each object's centre is the
 // middle of the whole (a can's axis), halfway up, where the mean of its points seen lies a
 // centimetre or more towards the sensor; the can's box reaches round its circle.
@@ -173,7 +189,9 @@ TEST(TabletopObjects, AnObjectsCentreIsTheMiddleOfTheWholeNotOfWhatIsSeen) {
     EXPECT_GT((mean - truth).head<2>().norm(), 0.01) << (is_can ? "can" : "box");
     EXPECT_LT((o.centroid - truth).head<2>().norm(), is_can ? 0.004 : 0.01) << (is_can ? "can" : "box");
     EXPECT_NEAR(o.centroid.z(), truth.z(), 0.005);
-    if (is_can) EXPECT_NEAR(o.bbox.sizes().x(), 0.07, 0.006);
+    if (is_can) {
+      EXPECT_NEAR(o.bbox.sizes().x(), 0.07, 0.006);
+    }
   }
 }
 

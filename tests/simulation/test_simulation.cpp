@@ -257,6 +257,11 @@ TEST(Evaluate, AnObjectTheScansDidNotSeeIsNoMiss) {
   nlohmann::json s = evaluateMap(truth, map, "map");
   EXPECT_EQ(s["objects_seen"].get<std::size_t>(), truth["objects"].size() - 1);
   EXPECT_DOUBLE_EQ(s["object_recall"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["object_precision"].get<double>(), 1.0);
+  map["objects"].push_back({{"class", "mug"}, {"centroid", {10, 10, 10}}});
+  s = evaluateMap(truth, map, "map");
+  EXPECT_DOUBLE_EQ(s["object_precision"].get<double>(), 1.0 - 1.0 / double(map["objects"].size()));
+  map["objects"].erase(map["objects"].size() - 1);
   map["objects"].erase(0);
   s = evaluateMap(truth, map, "map");
   EXPECT_DOUBLE_EQ(s["object_recall"].get<double>(), 1.0 - 1.0 / double(truth["objects"].size() - 1));
