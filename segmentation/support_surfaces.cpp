@@ -10,20 +10,45 @@ namespace kitchenmap {
 
 namespace {
 
-// Whether another piece lies less than `spacing` above most of piece i (its points' projections).
+// Whether piece j's outline holds most of piece i's points (their projections).
+bool overMostOf(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::size_t j, std::size_t i, const Eigen::Vector3d& up) {
+  const SupportSurface& s = pieces[i];
+  std::size_t under = 0, total = 0;
+  const std::size_t stride = std::max<std::size_t>(1, s.points.size() / 2000);
+  for (std::size_t k = 0; k < s.points.size(); k += stride, ++total)
+    under += insideOutline(pieces[j].polygon, up, cloud[s.points[k]].getVector3fMap().cast<double>());
+  return total && under * 2 >= total;
+}
+
+// Whether another piece lies less than `spacing` above most of piece i.
 bool coveredFromAbove(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::size_t i, const Eigen::Vector3d& up,
                       double spacing) {
-  const SupportSurface& s = pieces[i];
   for (std::size_t j = 0; j < pieces.size(); ++j) {
-    const double rise = pieces[j].height - s.height;
-    if (j == i || rise <= 0.05 || rise > spacing) continue;
-    std::size_t under = 0, total = 0;
-    const std::size_t stride = std::max<std::size_t>(1, s.points.size() / 2000);
-    for (std::size_t k = 0; k < s.points.size(); k += stride, ++total)
-      under += insideOutline(pieces[j].polygon, up, cloud[s.points[k]].getVector3fMap().cast<double>());
-    if (total && under * 2 >= total) return true;
+    const double rise = pieces[j].height - pieces[i].height;
+    if (j != i && rise > 0.05 && rise <= spacing && overMostOf(cloud, pieces, j, i, up)) return true;
   }
   return false;
+}
+
+// Whether piece i is a copy of a larger piece (pieces come by falling area) within `gap` of its
+// height over most of it: one surface seen doubled by scans registered apart, whose copy would
+// hold every object on it a second time.
+bool doubledSurface(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::size_t i, const Eigen::Vector3d& up,
+                    double gap) {
+  for (std::size_t j = 0; j < i; ++j)
+    if (std::abs(pieces[j].height - pieces[i].height) <= gap && overMostOf(cloud, pieces, j, i, up)) return true;
+  return false;
+}
+
+enum class Role { ground, doubled, shelf, table, other };
+
+Role roleOf(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::size_t i, const SupportParams& params) {
+  const SupportSurface& s = pieces[i];
+  const Eigen::Vector3d up = params.up.normalized();
+  if (std::abs(s.height) < params.planes.inlier_distance) return Role::ground;
+  if (doubledSurface(cloud, pieces, i, up, params.max_doubled_gap)) return Role::doubled;
+  if (coveredFromAbove(cloud, pieces, i, up, params.max_shelf_spacing)) return Role::shelf;
+  return s.height >= params.min_table_height && s.height <= params.max_table_height ? Role::table : Role::other;
 }
 
 }  // namespace
@@ -73,14 +98,13 @@ SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params
   }
   const double ground_level = scene.ground ? -(*scene.ground)[3] : 0.0;
   for (SupportSurface& s : pieces) s.height = -s.plane[3] - ground_level;
+  // Every piece is judged against all the others before any is moved out.
+  std::vector<Role> roles;
+  for (std::size_t i = 0; i < pieces.size(); ++i) roles.push_back(roleOf(cloud, pieces, i, params));
   for (std::size_t i = 0; i < pieces.size(); ++i) {
-    SupportSurface& s = pieces[i];
-    if (std::abs(s.height) < params.planes.inlier_distance) continue;  // the ground itself
-    const bool table = s.height >= params.min_table_height && s.height <= params.max_table_height;
-    if (coveredFromAbove(cloud, pieces, i, params.up.normalized(), params.max_shelf_spacing))
-      scene.shelves.push_back(std::move(s));
-    else
-      (table ? scene.tables : scene.others).push_back(std::move(s));
+    if (roles[i] == Role::shelf) scene.shelves.push_back(std::move(pieces[i]));
+    if (roles[i] == Role::table) scene.tables.push_back(std::move(pieces[i]));
+    if (roles[i] == Role::other) scene.others.push_back(std::move(pieces[i]));
   }
   return scene;
 }

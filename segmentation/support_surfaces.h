@@ -19,6 +19,8 @@ struct SupportParams {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   double min_table_height = 0.60, max_table_height = 1.00;  // metres above the ground
   double max_shelf_spacing = 0.45;  // metres: a piece with another over most of it this close above is a shelf
+  double max_doubled_gap = 0.03;    // metres: a smaller piece this close in height under most of a larger one's
+                                    // outline is the same surface seen doubled, and left out
   PlanePieceParams planes;        // the horizontal pieces (planes.direction is taken from up)
 };
 

@@ -1,4 +1,4 @@
-// Walls and obstacles in a synthetic room corner whose geometry is known exactly.
+// Walls, obstacles and support surfaces in synthetic rooms whose geometry is known exactly.
 #include <algorithm>
 
 #include <gtest/gtest.h>
@@ -98,6 +98,27 @@ TEST(Obstacles, WhatStandsOnTheFloorIsBoxedAlsoWhenItsLegsAreHidden) {
     expected += (grown(room.bin).contains(v) || grown(room.chair).contains(v)) && v.z() > 0.05;
   }
   EXPECT_EQ(on_obstacles, expected);
+}
+
+// A table top seen doubled (a copy 2.5 cm lower under half of it, as scans registered apart
+// give) is one table. A board 40 cm under a larger top is a shelf: the larger piece comes first,
+// and each piece is judged against all the others.
+TEST(SupportSurfaces, ADoubledTopIsOneTableAndABoardUnderALargerTopIsAShelf) {
+  Cloud cloud;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  addRectangle(cloud, {0, 0, 0}, {3, 3, 0}, up);
+  addRectangle(cloud, {0.5, 0.5, 0.75}, {1.7, 1.3, 0.75}, up);
+  addRectangle(cloud, {0.5, 0.5, 0.725}, {1.1, 1.3, 0.725}, up);
+  addRectangle(cloud, {2.0, 0.5, 0.9}, {2.9, 1.5, 0.9}, up);
+  addRectangle(cloud, {2.1, 0.6, 0.5}, {2.8, 1.4, 0.5}, up);
+  const SupportScene scene = findSupportSurfaces(cloud, SupportParams{}, Eigen::Vector4d(0, 0, 1, 0));
+  ASSERT_EQ(scene.tables.size(), 2u);
+  std::vector<double> heights = {scene.tables[0].height, scene.tables[1].height};
+  std::sort(heights.begin(), heights.end());
+  EXPECT_NEAR(heights[0], 0.75, 0.005);
+  EXPECT_NEAR(heights[1], 0.90, 0.005);
+  ASSERT_EQ(scene.shelves.size(), 1u);
+  EXPECT_NEAR(scene.shelves[0].height, 0.5, 0.005);
 }
 
 }  // namespace
