@@ -30,24 +30,6 @@ double noiseHeight(const Cloud& cloud, const SupportSurface& surface, const Obje
   return params.surface_sigmas * 1.4826 * median(std::move(distance));
 }
 
-}  // namespace
-
-ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface) {
-  ObjectCandidate o;
-  o.surface = surface;
-  std::sort(points.begin(), points.end());
-  for (std::uint32_t i : points) {
-    const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
-    o.centroid += p;
-    o.bbox.extend(p);
-  }
-  if (!points.empty()) o.centroid /= double(points.size());
-  o.points = std::move(points);
-  return o;
-}
-
-namespace {
-
 // The points that may stand on a surface: above where objects begin, up to max_height, over its
 // outline or up to edge_margin beyond it (a sensor looking across a table often misses its front
 // strip, and so what stands there lies beyond the outline of the top it saw). Beyond the outline
@@ -106,6 +88,20 @@ bool continuesBelow(const StandingSpace& space, const KnnIndex* under, const std
 }
 
 }  // namespace
+
+ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface) {
+  ObjectCandidate o;
+  o.surface = surface;
+  std::sort(points.begin(), points.end());
+  for (std::uint32_t i : points) {
+    const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+    o.centroid += p;
+    o.bbox.extend(p);
+  }
+  if (!points.empty()) o.centroid /= double(points.size());
+  o.points = std::move(points);
+  return o;
+}
 
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
                                            const ObjectParams& params, int threads, const std::vector<char>& taken) {
