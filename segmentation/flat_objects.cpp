@@ -13,34 +13,6 @@ namespace {
 
 Eigen::Vector3d position(const Cloud& cloud, std::uint32_t i) { return cloud[i].getVector3fMap().cast<double>(); }
 
-// The points on the surface below where objects begin: the surface itself and what is flat on it;
-// `tops` are those above its noise that face up.
-struct LowPoints {
-  Cloud cloud;
-  std::vector<std::uint32_t> origin;
-  std::vector<double> height;
-  Cloud tops;
-};
-
-LowPoints lowPointsOn(const Cloud& cloud, const SupportSurface& surface, const FlatBand& band, const ObjectParams& params,
-                      const std::vector<char>& taken) {
-  const Eigen::Vector3d up = surface.plane.head<3>();
-  const double cos_top = std::cos(params.flat_top_angle * M_PI / 180);
-  LowPoints low;
-  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    if (!taken.empty() && taken[i]) continue;
-    const Eigen::Vector3d p = position(cloud, i);
-    const double h = heightAbove(surface, p);
-    if (h > band.object_height || h < -band.noise_height || !insideOutline(surface.polygon, up, p)) continue;
-    low.cloud.push_back(cloud[i]);
-    low.origin.push_back(i);
-    low.height.push_back(h);
-    if (h > band.noise_height && std::abs(up.dot(cloud[i].getNormalVector3fMap().cast<double>())) > cos_top)
-      low.tops.push_back(cloud[i]);
-  }
-  return low;
-}
-
 // What one cluster of tops covers: the low points under its outline (nothing of the surface is
 // seen there) and those within a cluster distance of a top and above half the noise height (its
 // sides; lower down they cannot be told from the surface), and the heights of the surface in a
@@ -120,11 +92,22 @@ int ownerOf(const FlatPart& part, const Cloud& cloud, const SupportSurface& surf
 
 }  // namespace
 
-void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const FlatBand& band,
-                    const ObjectParams& params, int threads, const std::vector<char>& taken, std::vector<ObjectCandidate>& objects) {
-  if (band.noise_height >= band.object_height) return;  // no room between the noise and the objects
-  const LowPoints low = lowPointsOn(cloud, surface, band, params, taken);
-  if (low.tops.size() < params.min_points) return;
+bool FlatBand::hasRoom() const { return noise_height < object_height; }
+
+LowPoints::LowPoints(const SupportSurface& surface, const FlatBand& band, const ObjectParams& params)
+    : up_(surface.plane.head<3>()), band_(band), cos_top_(std::cos(params.flat_top_angle * M_PI / 180)) {}
+
+void LowPoints::offer(const Point& point, std::uint32_t index, double h) {
+  if (h > band_.object_height || h < -band_.noise_height) return;
+  cloud.push_back(point);
+  origin.push_back(index);
+  height.push_back(h);
+  if (h > band_.noise_height && std::abs(up_.dot(point.getNormalVector3fMap().cast<double>())) > cos_top_) tops.push_back(point);
+}
+
+void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const FlatBand& band, const LowPoints& low,
+                    const ObjectParams& params, int threads, std::vector<ObjectCandidate>& objects) {
+  if (!band.hasRoom() || low.tops.size() < params.min_points) return;
   std::vector<char> claimed(low.cloud.size(), 0);
   // The largest first: a smaller piece whose centre lies inside an earlier part joins it.
   auto clusters = euclideanClusters(low.tops, params.cluster_distance, threads);

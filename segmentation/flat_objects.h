@@ -17,13 +17,34 @@ namespace kitchenmap {
 struct FlatBand {
   double noise_height = 0;   // metres above the surface: lower points may be its noise
   double object_height = 0;  // metres: where the objects already found begin
+  bool hasRoom() const;      // whether anything fits between the two
 };
 
-// Adds the flat objects on `surface` (number `s` of those searched) to `objects`, which holds the
-// objects found standing on it. A flat part whose centre lies inside one of those, or which
-// reaches under the side of one, is its foot or its bottom and joins it; one that holds a whole
-// object is what that object stands on. `taken`: as findObjectsOn.
-void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const FlatBand& band,
-                    const ObjectParams& params, int threads, const std::vector<char>& taken, std::vector<ObjectCandidate>& objects);
+// The points on the surface below where objects begin: the surface itself and what is flat on
+// it; `tops` are those above its noise that face up. The caller offers them from its own pass
+// over the cloud (findObjectsOn), so that the cloud is read once per surface.
+class LowPoints {
+ public:
+  LowPoints(const SupportSurface& surface, const FlatBand& band, const ObjectParams& params);
+  // Point `index` of the cloud, `h` above the surface and inside its outline: kept when in the band.
+  void offer(const Point& point, std::uint32_t index, double h);
+
+  Cloud cloud;
+  std::vector<std::uint32_t> origin;  // indices into the cloud
+  std::vector<double> height;
+  Cloud tops;
+
+ private:
+  Eigen::Vector3d up_;
+  FlatBand band_;
+  double cos_top_;
+};
+
+// Adds the flat objects among `low` on `surface` (number `s` of those searched) to `objects`,
+// which holds the objects found standing on it. A flat part whose centre lies inside one of
+// those, or which reaches under the side of one, is its foot or its bottom and joins it; one
+// that holds a whole object is what that object stands on.
+void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const FlatBand& band, const LowPoints& low,
+                    const ObjectParams& params, int threads, std::vector<ObjectCandidate>& objects);
 
 }  // namespace kitchenmap

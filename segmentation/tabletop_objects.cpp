@@ -41,12 +41,14 @@ struct StandingSpace {
   std::vector<double> height;
   std::vector<char> beyond;  // per point of `above`: outside the outline
   Cloud under;               // below the surface beyond its outline, flattened onto it
+  LowPoints low;             // under where objects begin, inside the outline (flat_objects.h)
 };
 
-StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, double min_height, const ObjectParams& params,
+StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, const FlatBand& band, const ObjectParams& params,
                             const std::vector<char>& taken) {
   const Eigen::Vector3d up = surface.plane.head<3>();
-  StandingSpace space;
+  const double min_height = band.object_height;
+  StandingSpace space{{}, {}, {}, {}, {}, LowPoints(surface, band, params)};
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!taken.empty() && taken[i]) continue;
     const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
@@ -54,6 +56,7 @@ StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, d
     if (h > params.max_height || h < -params.under_depth) continue;
     const double outside = distanceOutsideOutline(surface.polygon, up, p);
     if (outside > params.edge_margin + params.cluster_distance) continue;
+    if (outside == 0 && band.hasRoom()) space.low.offer(cloud[i], i, h);
     if (h < -min_height && outside > 0) {
       Point flat = cloud[i];
       flat.getVector3fMap() = (p - h * up).cast<float>();
@@ -112,7 +115,8 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
     // as the noise allows keeps them.
     const double noise_height = noiseHeight(cloud, surfaces[s], params);
     const double min_height = std::clamp(noise_height, params.lowest_min_height, params.min_height);
-    const StandingSpace space = standingSpace(cloud, surfaces[s], min_height, params, taken);
+    const FlatBand band{noise_height, min_height};
+    const StandingSpace space = standingSpace(cloud, surfaces[s], band, params, taken);
     const std::unique_ptr<KnnIndex> under = space.under.empty() ? nullptr : std::make_unique<KnnIndex>(space.under, threads);
     std::vector<ObjectCandidate> on_surface;
     for (const auto& cluster : euclideanClusters(space.above, params.cluster_distance, threads)) {
@@ -127,7 +131,7 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       for (const auto& part : splitAtConcaveFolds(space.above, cluster, params.split))
         if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, space.origin), s));
     }
-    addFlatObjects(cloud, surfaces[s], s, FlatBand{noise_height, min_height}, params, threads, taken, on_surface);
+    addFlatObjects(cloud, surfaces[s], s, band, space.low, params, threads, on_surface);
     for (ObjectCandidate& o : on_surface) {
       const ObjectExtent extent = objectExtent(cloud, o.points, surfaces[s].plane, params.extent);
       o.centroid = extent.centre;
