@@ -10,7 +10,7 @@
 #include "apps/command.h"
 #include "classification/known_object.h"
 #include "classification/model_file.h"
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
@@ -145,21 +145,21 @@ void addMakeMeshesCommand(CLI::App& app, Run& run) {
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     std::size_t written = 0;
-    Progress progress("make-meshes", defaultClasses().size() * std::size_t(o->per_class));
-    for (std::size_t c = 0; c < defaultClasses().size(); ++c) {
-      const std::string& cls = defaultClasses()[c];
+    Progress progress("make-meshes", sim::defaultClasses().size() * std::size_t(o->per_class));
+    for (std::size_t c = 0; c < sim::defaultClasses().size(); ++c) {
+      const std::string& cls = sim::defaultClasses()[c];
       const fs::path dir = fs::path(o->out) / cls;
       ensureDirectory(dir.string());
       for (int k = 0; k < o->per_class; ++k) {
         Random random(o->common.seed, c * 100000 + std::size_t(k));
         char name[32];
         std::snprintf(name, sizeof name, "%s_%03d.ply", cls.c_str(), k);
-        sim::writePlyMesh((dir / name).string(), makeKitchenware(cls, random));
+        sim::writePlyMesh((dir / name).string(), sim::makeKitchenware(cls, random));
         ++written;
         progress.advance();
       }
     }
-    printFigures({{"classes", defaultClasses()}, {"meshes", written}}, o->json);
+    printFigures({{"classes", sim::defaultClasses()}, {"meshes", written}}, o->json);
     return static_cast<int>(kSuccess);
   });
 }

@@ -24,7 +24,7 @@
 #include "bench/timing.h"
 #include "classification/known_object.h"
 #include "classification/model_file.h"
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
@@ -215,11 +215,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string root = (fs::temp_directory_path() / "kitchenmap_bench_classification").string();
-  for (std::size_t c = 0; c < defaultClasses().size(); ++c) {
-    ensureDirectory(root + "/" + defaultClasses()[c]);
+  const std::vector<std::string>& classes = sim::defaultClasses();
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    ensureDirectory(root + "/" + classes[c]);
     for (int k = 0; k < per_class; ++k) {
       Random random(1, c * 100000 + std::size_t(k));
-      sim::writePlyMesh(root + "/" + defaultClasses()[c] + "/" + std::to_string(k) + ".ply", makeKitchenware(defaultClasses()[c], random));
+      sim::writePlyMesh(root + "/" + classes[c] + "/" + std::to_string(k) + ".ply", sim::makeKitchenware(classes[c], random));
     }
   }
   const SampleParams sampling;

@@ -9,7 +9,6 @@ add_library(kitchenmap_classification
   object_mesh.cpp
   object_features.cpp
   pair_features.cpp
-  procedural_meshes.cpp
   training.cpp
 )
 target_link_libraries(kitchenmap_classification PUBLIC kitchenmap_simulation nlohmann_json::nlohmann_json

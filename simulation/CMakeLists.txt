@@ -1,8 +1,9 @@
-# simulation: analytic surfaces and procedural kitchens with known geometry, a ray-casting sensor
-# model, simulated sessions with ground truth, and the scorer of maps against it.
+# simulation: analytic surfaces, procedural kitchenware and kitchens with known geometry, a
+# ray-casting sensor model, simulated sessions with ground truth, and the scorer of maps against it.
 add_library(kitchenmap_simulation
   evaluate.cpp
   kitchen.cpp
+  kitchenware.cpp
   mesh.cpp
   mesh_io.cpp
   mesh_surface.cpp

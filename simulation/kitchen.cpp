@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/random.h"
+#include "simulation/kitchenware.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap::sim {
@@ -265,42 +266,6 @@ class Builder {
       for (double ly : {c.y() - s / 2, c.y() + s / 2 - 0.04}) box({lx, ly, 0}, {lx + 0.04, ly + 0.04, 0.42}, id);
   }
 
-  // A procedural object of class `cls` with randomised dimensions, standing on z = 0.
-  TriangleMesh proceduralObject(const std::string& cls) {
-    if (cls == "mug") {
-      const double r = between(random_, 0.035, 0.045), h = between(random_, 0.08, 0.11);
-      TriangleMesh m = makeCylinder(r, h);
-      m.append(makeBox({0.012, 0.03, h * 0.6}), at({r + 0.012, 0, h / 2}), 0);
-      return m;
-    }
-    // Dimensions are drawn one statement each, last first: the order the shipped data was made
-    // with (the order of evaluating function arguments is unspecified).
-    if (cls == "bowl") {
-      const double top = between(random_, 0.065, 0.09), h = between(random_, 0.05, 0.07), r = between(random_, 0.035, 0.05);
-      return makeCylinder(r, h, 24, top);
-    }
-    if (cls == "plate") {
-      const double h = between(random_, 0.015, 0.025), r = between(random_, 0.1, 0.13);
-      return makeCylinder(r, h, 32);
-    }
-    if (cls == "can") {
-      const double h = between(random_, 0.1, 0.13), r = between(random_, 0.03, 0.04);
-      return makeCylinder(r, h);
-    }
-    if (cls == "bottle") {
-      const double r = between(random_, 0.03, 0.045), h = between(random_, 0.16, 0.22);
-      TriangleMesh m = makeCylinder(r, h);
-      m.append(makeCylinder(r, 0.04, 24, r * 0.35), at({0, 0, h}), 0);
-      m.append(makeCylinder(r * 0.35, 0.04), at({0, 0, h + 0.04}), 0);
-      return m;
-    }
-    const double sz = between(random_, 0.1, 0.25), sy = between(random_, 0.04, 0.08), sx = between(random_, 0.06, 0.2);
-    const Eigen::Vector3d size(sx, sy, sz);
-    TriangleMesh m = makeBox(size);
-    for (Eigen::Vector3d& v : m.vertices) v.z() += size.z() / 2;
-    return m;
-  }
-
   // A mesh of the class from mesh_dir (any of the formats readMesh reads), if any.
   std::optional<TriangleMesh> meshObject(const std::string& cls) {
     if (params_.mesh_dir.empty()) return std::nullopt;
@@ -318,14 +283,14 @@ class Builder {
   }
 
   void objects() {
-    static const char* kClasses[] = {"box", "can", "bottle", "bowl", "mug", "plate"};
+    const std::vector<std::string>& classes = defaultClasses();
     const int count = std::clamp(params_.objects, 0, 8);
     std::vector<Eigen::Vector2d> placed;
     for (int i = 0; i < count; ++i) {
-      const std::string cls = kClasses[random_.next() % 6];
+      const std::string cls = classes[random_.next() % classes.size()];
       std::optional<TriangleMesh> from_file;
       if (random_.uniform() < 0.5) from_file = meshObject(cls);
-      const TriangleMesh shape = from_file ? *from_file : proceduralObject(cls);
+      const TriangleMesh shape = from_file ? *from_file : makeKitchenware(cls, random_);
       const bool on_table = i % 2 == 0;
       const Surface& s = on_table ? k_.surfaces[k_.surfaces.size() - 1] : k_.surfaces[0];
       const Eigen::AlignedBox3d sb = [&] { Eigen::AlignedBox3d b; for (const auto& p : s.polygon) b.extend(p); return b; }();

@@ -7,7 +7,7 @@
 #include "classification/model_file.h"
 #include "classification/object_mesh.h"
 #include "classification/pair_features.h"
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
@@ -48,7 +48,7 @@ TEST(PairFeatures, DoNotDependOnThePairsOrder) {
 
 TEST(ObjectFeatures, AreTheSameForTheObjectTurnedAndMoved) {
   Random random(5, 0);
-  const sim::TriangleMesh mug = makeKitchenware("mug", random);
+  const sim::TriangleMesh mug = sim::makeKitchenware("mug", random);
   const Cloud points = sampleSurface(mug, 0.004, 0.0, random);
   Cloud moved = points;
   const Eigen::Isometry3d motion = Eigen::Translation3d(1.5, -0.3, 0.9) * Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ());
@@ -69,7 +69,7 @@ double l1(const std::vector<double>& a, const std::vector<double>& b) {
 
 TEST(ObjectFeatures, PreprocessingBringsADisturbedViewBackTowardsTheCleanOne) {
   Random random(21, 0);
-  const sim::TriangleMesh bowl = makeKitchenware("bowl", random);
+  const sim::TriangleMesh bowl = sim::makeKitchenware("bowl", random);
   ViewParams view;
   const Cloud clean = partialView(bowl, view, random);
   // Sparse outliers around the object: outlier removal takes them out before the histograms.
@@ -113,7 +113,7 @@ TEST(ObjectFeatures, TellALiddedCanFromAnOpenMugSeenFromAbove) {
     return std::vector<double>(f.end() - 3, f.end());
   };
   const std::vector<double> can = top(sim::makeCylinder(0.035, 0.10));
-  const std::vector<double> mug = top(makeKitchenware("mug", random));
+  const std::vector<double> mug = top(sim::makeKitchenware("mug", random));
   EXPECT_GT(can[1], 0.9);
   EXPECT_LT(can[2], 0.1);
   EXPECT_LT(mug[1], 0.5);
@@ -138,7 +138,7 @@ TEST(MeshFiles, EveryFormatGivesTheSameTriangles) {
   }
   // Written as binary PLY and read back.
   Random random(1, 0);
-  const sim::TriangleMesh bowl = makeKitchenware("bowl", random);
+  const sim::TriangleMesh bowl = sim::makeKitchenware("bowl", random);
   sim::writePlyMesh(dir.file("bowl.ply"), bowl);
   EXPECT_NEAR(meshArea(sim::readMesh(dir.file("bowl.ply"))), meshArea(bowl), 1e-6);
   test::writeText(dir.file("broken.obj"), "v 0 0 0\nf 1 2 3\n");
@@ -158,10 +158,10 @@ TEST(MeshFiles, TheSharedMeshesStandUprightInMetres) {
 }
 
 TEST(ProceduralMeshes, StandOnTheTableAtKitchenwareSizes) {
-  for (const std::string& cls : defaultClasses())
+  for (const std::string& cls : sim::defaultClasses())
     for (std::uint64_t k = 0; k < 10; ++k) {
       Random random(3, k);
-      const sim::TriangleMesh m = makeKitchenware(cls, random);
+      const sim::TriangleMesh m = sim::makeKitchenware(cls, random);
       const Eigen::AlignedBox3d box = sim::bounds(m);
       EXPECT_NEAR(box.min().z(), 0, 1e-9) << cls;
       EXPECT_GT(box.sizes().maxCoeff(), 0.04) << cls;
@@ -169,7 +169,7 @@ TEST(ProceduralMeshes, StandOnTheTableAtKitchenwareSizes) {
       EXPECT_GT(meshArea(m), 0.001) << cls;
     }
   Random random(1, 0);
-  EXPECT_THROW(makeKitchenware("teapot", random), InputError);
+  EXPECT_THROW(sim::makeKitchenware("teapot", random), InputError);
 }
 
 TEST(ObjectMesh, AdvancingFrontRebuildsASampledSphere) {
@@ -194,7 +194,7 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
     for (int k = 0; k < 4; ++k) {
       Random random(9, std::uint64_t(k) + (cls[0] == 'p' ? 100 : 0));
       ensureDirectory(dir.file(cls));
-      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), makeKitchenware(cls, random));
+      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), sim::makeKitchenware(cls, random));
     }
   SampleParams sampling;
   sampling.noise = {0.001};
@@ -215,7 +215,7 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   // Unseen shapes, seen from one side.
   for (const char* cls : {"plate", "bottle"}) {
     Random random(1234, cls[0]);
-    const Cloud view = partialView(makeKitchenware(cls, random), ViewParams{}, random);
+    const Cloud view = partialView(sim::makeKitchenware(cls, random), ViewParams{}, random);
     const Ranking r = classifyPoints(loaded, view);
     EXPECT_EQ(r.best(), cls);
     EXPECT_GT(r.probability(), 0.5);

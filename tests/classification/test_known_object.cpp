@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "classification/known_object.h"
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 #include "core/random.h"
 #include "simulation/mesh_io.h"
 #include "tests/support/test_support.h"
@@ -48,7 +48,7 @@ TEST(KnownObject, TellsTheSameMugFromOthers) {
     EXPECT_GT(t.matched_share, 0.9);
   }
   Random random(5, 0);
-  const sim::TriangleMesh others[] = {scaled(mug, 1.15), makeKitchenware("bowl", random), makeKitchenware("can", random),
+  const sim::TriangleMesh others[] = {scaled(mug, 1.15), sim::makeKitchenware("bowl", random), sim::makeKitchenware("can", random),
                                       sim::readMeshStanding(test::sharedData("meshes/can/005_tomato_soup_can.obj"))};
   for (const sim::TriangleMesh& other : others) {
     const ObservationTest t = testObservation(known, newView(other, 404), p);

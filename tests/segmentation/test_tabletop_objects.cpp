@@ -10,7 +10,7 @@
 
 #include <Eigen/Geometry>
 
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 #include "core/normals.h"
 #include "core/random.h"
 #include "segmentation/tabletop_objects.h"
@@ -84,7 +84,7 @@ TEST(TabletopObjects, ABowlAMugAndABoxOnATableAreThreeObjects) {
   Random random(11, 0);
   std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> objects;
   const char* classes[] = {"bowl", "mug", "box"};
-  for (int k = 0; k < 3; ++k) objects.emplace_back(makeKitchenware(classes[k], random), Eigen::Vector3d(-0.2 + 0.2 * k, 0, 0.75));
+  for (int k = 0; k < 3; ++k) objects.emplace_back(sim::makeKitchenware(classes[k], random), Eigen::Vector3d(-0.2 + 0.2 * k, 0, 0.75));
   const TableView view = viewOfTable(objects, random);
   expectOneObjectPerPlacedObject(view, 3);
   std::vector<double> x;
@@ -102,7 +102,7 @@ TEST(TabletopObjects, MugsWithHandlesAndBottlesStayWhole) {
     Random random(seed, 0);
     std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> objects;
     for (const char* cls : {"mug", "bottle", "mug"})
-      objects.emplace_back(makeKitchenware(cls, random), Eigen::Vector3d(-0.2 + 0.2 * double(objects.size()), 0, 0.75));
+      objects.emplace_back(sim::makeKitchenware(cls, random), Eigen::Vector3d(-0.2 + 0.2 * double(objects.size()), 0, 0.75));
     expectOneObjectPerPlacedObject(viewOfTable(objects, random), 3);
   }
 }
@@ -111,8 +111,8 @@ TEST(TabletopObjects, MugsWithHandlesAndBottlesStayWhole) {
 // noise), not at a fixed 3 cm: a plate 1.5-2.5 cm tall is found, and a can keeps its foot.
 TEST(TabletopObjects, APlateIsFoundAndACanKeepsItsFoot) {
   Random random(15, 0);
-  const TableView view = viewOfTable({{makeKitchenware("plate", random), {-0.1, 0, 0.75}},
-                                      {makeKitchenware("can", random), {0.15, 0, 0.75}}}, random);
+  const TableView view = viewOfTable({{sim::makeKitchenware("plate", random), {-0.1, 0, 0.75}},
+                                      {sim::makeKitchenware("can", random), {0.15, 0, 0.75}}}, random);
   expectOneObjectPerPlacedObject(view, 2);
   for (const ObjectCandidate& o : view.objects) EXPECT_LT(o.bbox.min().z(), 0.75 + 0.016);
 }
@@ -155,7 +155,7 @@ TEST(TabletopObjects, AFlatBookBesideACanIsItsOwnObject) {
 TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
   Random random(17, 0);
   const TableView view = viewOfTable({{sim::makeBox({0.16, 0.22, 0.012}), {0, 0, 0.756}},
-                                      {makeKitchenware("mug", random), {0.0, 0.06, 0.762}}}, random);
+                                      {sim::makeKitchenware("mug", random), {0.0, 0.06, 0.762}}}, random);
   expectOneObjectPerPlacedObject(view, 2);
 }
 
@@ -164,7 +164,7 @@ TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
 // table's edge, which goes on below the table top, is not.
 TEST(TabletopObjects, AMugBeyondTheOutlineIsAnObjectAChairBackIsNot) {
   Random random(19, 0);
-  const TableView view = viewOfTable({{makeKitchenware("mug", random), {0.1, -0.24, 0.75}},
+  const TableView view = viewOfTable({{sim::makeKitchenware("mug", random), {0.1, -0.24, 0.75}},
                                       {sim::makeBox({0.4, 0.02, 0.45}), {-0.1, -0.315, 0.625}}}, random, -0.22);
   ASSERT_EQ(view.objects.size(), 1u);
   std::size_t of_mug = 0;

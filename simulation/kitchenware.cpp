@@ -1,10 +1,10 @@
-#include "classification/procedural_meshes.h"
+#include "simulation/kitchenware.h"
 
 #include <cmath>
 
 #include "core/errors.h"
 
-namespace kitchenmap {
+namespace kitchenmap::sim {
 namespace {
 
 double between(Random& r, double lo, double hi) { return lo + (hi - lo) * r.uniform(); }
@@ -29,15 +29,15 @@ std::vector<Eigen::Vector2d> vesselProfile(Radius outer, double height, double w
   return p;
 }
 
-sim::TriangleMesh box(Random& r) {
+TriangleMesh box(Random& r) {
   // Cereal boxes, tea boxes, flat packs, cubes: sides 3-35 cm.
   const double sz = between(r, 0.04, 0.35), sy = between(r, 0.03, 0.15), sx = between(r, 0.05, 0.3);
-  sim::TriangleMesh m = sim::makeBox({sx, sy, sz});
+  TriangleMesh m = makeBox({sx, sy, sz});
   for (Eigen::Vector3d& v : m.vertices) v.z() += sz / 2;
   return m;
 }
 
-sim::TriangleMesh can(Random& r) {
+TriangleMesh can(Random& r) {
   // Tuna tins to tall drink cans, with a rolled rim.
   const double h = between(r, 0.04, 0.2), radius = between(r, 0.025, 0.055), rim = 0.004;
   const std::vector<Eigen::Vector2d> profile = {{0, 0}, {radius - rim, 0}, {radius, rim}, {radius, h - rim},
@@ -45,7 +45,7 @@ sim::TriangleMesh can(Random& r) {
   return lathe(profile);
 }
 
-sim::TriangleMesh bottle(Random& r) {
+TriangleMesh bottle(Random& r) {
   const double radius = between(r, 0.025, 0.05), body = between(r, 0.1, 0.24), shoulder = between(r, 0.02, 0.06);
   const double neck_r = between(r, 0.01, 0.02), neck = between(r, 0.02, 0.08);
   std::vector<Eigen::Vector2d> p = {{0, 0}, {radius, 0}, {radius, body}};
@@ -55,7 +55,7 @@ sim::TriangleMesh bottle(Random& r) {
   }
   p.push_back({neck_r, body + shoulder + neck});
   p.push_back({0, body + shoulder + neck});
-  sim::TriangleMesh m = lathe(p);
+  TriangleMesh m = lathe(p);
   // Squeeze bottles (mustard, detergent) are flattened: an elliptic body.
   if (r.uniform() < 0.4) {
     const double flat = between(r, 0.45, 0.8);
@@ -64,7 +64,7 @@ sim::TriangleMesh bottle(Random& r) {
   return m;
 }
 
-sim::TriangleMesh bowl(Random& r) {
+TriangleMesh bowl(Random& r) {
   const double rim = between(r, 0.06, 0.13), height = between(r, 0.04, 0.1), foot = rim * between(r, 0.35, 0.55);
   const double wall = between(r, 0.003, 0.007), roundness = between(r, 0.3, 1.0);
   const auto outer = [=](double s) { return foot + (rim - foot) * (roundness * std::sin(s * M_PI / 2) + (1 - roundness) * s); };
@@ -72,33 +72,33 @@ sim::TriangleMesh bowl(Random& r) {
 }
 
 // A handle: a tube bent along a half ring in the x-z plane, from (x0, z0) out and back to (x0, z1).
-sim::TriangleMesh handle(double x0, double z0, double z1, double reach, double tube) {
-  sim::TriangleMesh m;
+TriangleMesh handle(double x0, double z0, double z1, double reach, double tube) {
+  TriangleMesh m;
   const int steps = 10;
   const double rz = (z1 - z0) / 2, zc = (z0 + z1) / 2;
   for (int k = 0; k < steps; ++k) {
     const double a = -M_PI / 2 + M_PI * (k + 0.5) / steps;
     const Eigen::Vector3d c(x0 + reach * std::cos(a), 0, zc + rz * std::sin(a));
-    m.append(sim::makeBox({tube, tube, M_PI * rz / steps + tube}), at(c), 0);
+    m.append(makeBox({tube, tube, M_PI * rz / steps + tube}), at(c), 0);
   }
   return m;
 }
 
-sim::TriangleMesh mug(Random& r) {
+TriangleMesh mug(Random& r) {
   const double radius = between(r, 0.03, 0.05), height = between(r, 0.07, 0.12), wall = between(r, 0.003, 0.006);
   const double taper = between(r, 0.0, 0.25) * (r.uniform() < 0.4);  // cups widen towards the rim
   const bool with_handle = r.uniform() < 0.8;
   const auto outer = [=](double s) { return radius * (1 - taper / 2 + taper * s); };
-  sim::TriangleMesh m = lathe(vesselProfile(outer, height, wall, wall * 1.5));
+  TriangleMesh m = lathe(vesselProfile(outer, height, wall, wall * 1.5));
   if (with_handle) m.append(handle(radius, height * 0.2, height * 0.8, between(r, 0.02, 0.035), 0.01), Eigen::Isometry3d::Identity(), 0);
   return m;
 }
 
-sim::TriangleMesh plate(Random& r) {
+TriangleMesh plate(Random& r) {
   const double kind = r.uniform();
   if (kind < 0.25) {  // square plates
     const double side = between(r, 0.15, 0.28), h = between(r, 0.012, 0.025);
-    sim::TriangleMesh m = sim::makeBox({side, side, h});
+    TriangleMesh m = makeBox({side, side, h});
     for (Eigen::Vector3d& v : m.vertices) v.z() += h / 2;
     return m;
   }
@@ -117,8 +117,8 @@ const std::vector<std::string>& defaultClasses() {
   return classes;
 }
 
-sim::TriangleMesh lathe(const std::vector<Eigen::Vector2d>& profile, int segments) {
-  sim::TriangleMesh m;
+TriangleMesh lathe(const std::vector<Eigen::Vector2d>& profile, int segments) {
+  TriangleMesh m;
   const int n = int(profile.size());
   for (int s = 0; s < segments; ++s) {
     const double a = 2 * M_PI * s / segments;
@@ -136,7 +136,7 @@ sim::TriangleMesh lathe(const std::vector<Eigen::Vector2d>& profile, int segment
   return m;
 }
 
-sim::TriangleMesh makeKitchenware(const std::string& cls, Random& random) {
+TriangleMesh makeKitchenware(const std::string& cls, Random& random) {
   if (cls == "box") return box(random);
   if (cls == "can") return can(random);
   if (cls == "bottle") return bottle(random);
@@ -146,4 +146,4 @@ sim::TriangleMesh makeKitchenware(const std::string& cls, Random& random) {
   throw InputError(cls, "no procedural meshes for this class (box, can, bottle, bowl, mug, plate)");
 }
 
-}  // namespace kitchenmap
+}  // namespace kitchenmap::sim
