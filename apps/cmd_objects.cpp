@@ -10,12 +10,12 @@
 #include "apps/command.h"
 #include "classification/known_object.h"
 #include "classification/model_file.h"
-#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/errors.h"
 #include "core/progress.h"
+#include "simulation/kitchenware.h"
 
 namespace kitchenmap::app {
 namespace {

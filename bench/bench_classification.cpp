@@ -24,13 +24,13 @@
 #include "bench/timing.h"
 #include "classification/known_object.h"
 #include "classification/model_file.h"
-#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/normals.h"
 #include "segmentation/environment.h"
 #include "segmentation/support_surfaces.h"
+#include "simulation/kitchenware.h"
 
 namespace {
 using namespace kitchenmap;
@@ -52,6 +52,7 @@ LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std
                       const FeatureParams& features, std::vector<Cloud>* clouds) {
   LabelledSet set;
   set.classes = classes;
+  set.histograms = features.histograms();
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const sim::TriangleMesh mesh = sim::readMeshStanding(meshes[m].path);
     Random random(77, m);

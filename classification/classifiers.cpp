@@ -19,13 +19,19 @@
 namespace kitchenmap {
 namespace {
 
-// Per-dimension min-max scaling to [0, 1], learnt from a training set.
+// Min-max scaling to [0, 1], learnt from a training set: per dimension, except that the bins of
+// a histogram share one range, from 0 to their largest value.
 struct Scaling {
   std::vector<double> lo, hi;
-  void fit(const std::vector<std::vector<double>>& x) {
+  void fit(const LabelledSet& set) {
+    const std::vector<std::vector<double>>& x = set.features;
     lo.assign(x.front().size(), 1e300), hi.assign(x.front().size(), -1e300);
     for (const auto& v : x)
       for (std::size_t d = 0; d < v.size(); ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+    for (const auto& [begin, end] : set.histograms) {
+      const double top = *std::max_element(hi.begin() + long(begin), hi.begin() + long(std::min(end, hi.size())));
+      for (std::size_t d = begin; d < end && d < hi.size(); ++d) lo[d] = 0, hi[d] = top;
+    }
   }
   std::vector<double> apply(const std::vector<double>& v) const {
     std::vector<double> out(v.size(), 0.0);
@@ -123,7 +129,7 @@ class SvmClassifier : public Classifier {
 
   void train(const LabelledSet& set) override {
     classes_ = set.classes;
-    scaling_.fit(set.features);
+    scaling_.fit(set);
     const SvmRows rows(scaledAll(scaling_, set.features), set.labels);
     std::vector<double> predicted(set.labels.size());
     best_accuracy_ = -1;
@@ -195,7 +201,7 @@ class KnnClassifier : public Classifier {
   const std::vector<std::string>& classes() const override { return classes_; }
   void train(const LabelledSet& set) override {
     classes_ = set.classes;
-    scaling_.fit(set.features);
+    scaling_.fit(set);
     x_ = scaledAll(scaling_, set.features);
     y_ = set.labels;
   }
@@ -241,7 +247,7 @@ class NaiveBayesClassifier : public Classifier {
   const std::vector<std::string>& classes() const override { return classes_; }
   void train(const LabelledSet& set) override {
     classes_ = set.classes;
-    scaling_.fit(set.features);
+    scaling_.fit(set);
     const std::size_t n = classes_.size(), dims = set.features.front().size();
     mean_.assign(n, std::vector<double>(dims, 0.0));
     var_.assign(n, std::vector<double>(dims, 0.0));
@@ -342,6 +348,7 @@ Confusion emptyConfusion(const std::vector<std::string>& classes) {
 LabelledSet subset(const LabelledSet& set, const std::vector<std::size_t>& rows) {
   LabelledSet out;
   out.classes = set.classes;
+  out.histograms = set.histograms;
   for (std::size_t i : rows) {
     out.features.push_back(set.features[i]);
     out.labels.push_back(set.labels[i]);

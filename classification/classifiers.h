@@ -2,12 +2,13 @@
 // Classifiers over feature vectors, behind one interface so that they can be compared on the same
 // split (Rusu et al. compare an SVM with other learners): a libsvm SVM (RBF kernel, C and gamma
 // chosen by a grid search with k-fold cross-validation, probability outputs), k nearest
-// neighbours, and Gaussian naive Bayes. Features are scaled to [0, 1] per dimension from the
-// training set first (the scaling is part of the model).
+// neighbours, and Gaussian naive Bayes. Features are scaled to [0, 1] from the training set first
+// (the scaling is part of the model): each one on its own, but the bins of a histogram together.
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -19,6 +20,11 @@ struct LabelledSet {
   std::vector<int> labels;            // indices into classes
   std::vector<int> groups;            // samples of one group (one mesh) are never split across folds
   std::vector<std::string> classes;
+  // Ranges [begin, end) of the feature dimensions that are the bins of one histogram. They are
+  // scaled by one factor, which keeps their proportions: scaled each on its own, a bin that is
+  // rarely filled would weigh as much as a common one, and a few hundred such bins drown the
+  // handful of features (an object's height, say) that tell most classes apart.
+  std::vector<std::pair<std::size_t, std::size_t>> histograms;
 };
 
 struct SvmParams {

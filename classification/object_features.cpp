@@ -150,6 +150,14 @@ std::size_t FeatureParams::size() const {
          std::size_t(profile_slices) + (top_openness ? 3 : 0);
 }
 
+std::vector<std::pair<std::size_t, std::size_t>> FeatureParams::histograms() const {
+  const std::size_t pairs_end = std::size_t(distance_bins) * angle_bins * angle_bins * angle_bins;
+  const std::size_t curvature_end = pairs_end + std::size_t(curvature_bins);
+  std::vector<std::pair<std::size_t, std::size_t>> out = {{0, pairs_end}, {pairs_end, curvature_end}};
+  if (color) out.push_back({curvature_end, curvature_end + std::size_t(hue_bins)});
+  return out;
+}
+
 nlohmann::json toJson(const FeatureParams& p) {
   return {{"pairs", p.pairs}, {"distance_bins", p.distance_bins}, {"angle_bins", p.angle_bins},
           {"curvature_bins", p.curvature_bins}, {"max_curvature", p.max_curvature}, {"hue_bins", p.hue_bins},

@@ -7,6 +7,7 @@
 // same preprocessing here: statistical outlier removal and RMLS resampling where enabled, then
 // normals turned away from the object's centroid.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -32,6 +33,9 @@ struct FeatureParams {
   std::uint64_t seed = 1;
 
   std::size_t size() const;     // length of the feature vector
+  // The ranges [begin, end) of the vector that are histograms: the point-pair features, the
+  // curvature and (with colour) the hue.
+  std::vector<std::pair<std::size_t, std::size_t>> histograms() const;
 };
 
 nlohmann::json toJson(const FeatureParams& params);

@@ -50,6 +50,7 @@ std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs) {
 LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams& sampling, const FeatureParams& features,
                         int threads) {
   LabelledSet set;
+  set.histograms = features.histograms();
   std::map<std::string, int> index;
   for (const MeshFile& m : meshes)
     if (!index.count(m.cls)) index[m.cls] = 0;

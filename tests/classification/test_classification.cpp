@@ -1,5 +1,6 @@
 // Object classification: the pair features against PCL's, invariance of the object features,
-// mesh files of every format, the procedural meshes, and a small training run end to end.
+// mesh files of every format, the procedural meshes, the scaling of histogram features, and a
+// small training run end to end.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -7,11 +8,11 @@
 #include "classification/model_file.h"
 #include "classification/object_mesh.h"
 #include "classification/pair_features.h"
-#include "simulation/kitchenware.h"
 #include "classification/training.h"
 #include "core/atomic_file.h"
 #include "core/cloud_io.h"
 #include "core/errors.h"
+#include "simulation/kitchenware.h"
 #include "simulation/mesh.h"
 #include "tests/support/test_support.h"
 
@@ -186,6 +187,38 @@ TEST(ObjectMesh, AdvancingFrontRebuildsASampledSphere) {
   EXPECT_GT(mesh.faces.size(), std::size_t(1.9 * n));
   EXPECT_NEAR(meshArea(mesh), 4 * M_PI * 0.05 * 0.05, 0.05 * 4 * M_PI * 0.05 * 0.05);
   EXPECT_TRUE(reconstructSurface(Cloud()).faces.empty());
+}
+
+// Two classes told apart by one feature alone, beside a histogram of a few common bins and many
+// rare ones that carry nothing (as the point-pair histogram's 500 bins are mostly rare).
+LabelledSet oneFeatureBesideARaggedHistogram(std::size_t samples, Random& random) {
+  LabelledSet set;
+  set.classes = {"low", "high"};
+  set.histograms = {{1, 205}};
+  for (std::size_t i = 0; i < samples; ++i) {
+    const int label = int(i % 2);
+    std::vector<double> f(205, 0.0);
+    f[0] = (label ? 0.9 : 0.0) + 0.1 * random.uniform();
+    for (std::size_t b = 1; b < 5; ++b) f[b] = 0.2 + 0.02 * random.uniform();
+    for (std::size_t b = 5; b < 205; ++b) f[b] = random.uniform() < 0.1 ? 0.002 : 0.0;
+    set.features.push_back(f);
+    set.labels.push_back(label);
+  }
+  return set;
+}
+
+TEST(Classifiers, AHistogramsRareBinsDoNotDrownTheFeatureThatTellsTheClasses) {
+  Random random(5, 0);
+  LabelledSet train = oneFeatureBesideARaggedHistogram(200, random);
+  const LabelledSet test = oneFeatureBesideARaggedHistogram(100, random);
+  const auto accuracy = [&](const LabelledSet& set) {
+    const std::unique_ptr<Classifier> knn = makeKnnClassifier(5);
+    knn->train(set);
+    return confusionOf(*knn, test).accuracy();
+  };
+  EXPECT_GT(accuracy(train), 0.95);
+  train.histograms.clear();  // every bin stretched to [0, 1] on its own
+  EXPECT_LT(accuracy(train), 0.8);
 }
 
 TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 
 #include "classification/known_object.h"
-#include "simulation/kitchenware.h"
 #include "core/random.h"
+#include "simulation/kitchenware.h"
 #include "simulation/mesh_io.h"
 #include "tests/support/test_support.h"
 

@@ -10,10 +10,10 @@
 
 #include <Eigen/Geometry>
 
-#include "simulation/kitchenware.h"
 #include "core/normals.h"
 #include "core/random.h"
 #include "segmentation/tabletop_objects.h"
+#include "simulation/kitchenware.h"
 #include "simulation/raycaster.h"
 
 namespace kitchenmap {
