@@ -49,7 +49,8 @@ void addMergeCommand(CLI::App& app, Run& run) {
         std::fprintf(stderr, "kitchenmap: %s: registration %s, left out of the model\n", s.entry.path.c_str(), statusName(s.status));
     }
     printFigures({{"scans", r.scans.size()}, {"merged", ok}, {"edges", r.edges}, {"model_points", r.model.size()},
-                  {"voxel", r.voxel}, {"statuses", statuses}},
+                  {"voxel", r.voxel}, {"statuses", statuses}, {"edge_variance_factor", r.weights.edge_variance_factor},
+                  {"prior_sigma", r.weights.prior_sigma}},
                  o->json);
     return static_cast<int>(ok == r.scans.size() ? kSuccess : kNotSucceeded);
   });

@@ -199,7 +199,7 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
                                   : placeScan(session, i, prepared, result.scans, params, poses, edges));
     progress.advance();
   }
-  poses = optimisePoseGraph(poses, edges, priors, params.pose_graph);
+  poses = optimiseWeighedPoseGraph(poses, edges, priors, params.pose_graph, &result.weights);
   for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
   result.edges = edges.size();
   result.world_frame = !priors.empty();

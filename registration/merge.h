@@ -24,7 +24,8 @@ struct MergeParams {
   double model_voxel = 0.005;   // metres: the fused model's voxel (environment modelling works on it)
   double model_normal_radius = 0.03;  // metres: neighbourhood of the model's normals and curvature
   // Metres: how far a known sensor pose may be off. Its prior in the pose graph weighs 1 / sigma^2,
-  // in the units of a registration's information (points over squared noise).
+  // in the units of a registration's information (points over squared noise), until the pose
+  // graph has measured both (optimiseWeighedPoseGraph).
   double prior_sigma = 0.05;
   PoseGraphParams pose_graph;
   bool trust_poses = false;     // when every scan has a sensor pose: use them as they are, no registration
@@ -44,6 +45,7 @@ struct MergeResult {
   std::optional<CloudData> open_model;  // the same for the scans of state open, when there are any
   std::vector<MergedScan> scans;  // in session order
   std::size_t edges = 0;          // registrations in the pose graph
+  PoseGraphWeights weights;       // how the pose graph weighed them against the sensor poses
   double voxel = 0;               // the registration voxel (0 when the poses were trusted)
   bool world_frame = false;       // true: poses in the sensor poses' world frame; false: scan 0's frame
 };

@@ -1,8 +1,11 @@
 #include "registration/pose_graph.h"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 
 namespace kitchenmap {
@@ -82,6 +85,51 @@ struct PriorResidual {
   double sqrt_weight, scale;
 };
 
+// An edge's cost (chi-square) at the poses, as the solver sees it.
+double edgeChiSquare(const PoseGraphEdge& e, const std::vector<Eigen::Isometry3d>& poses, double scale) {
+  const auto block = [](const Eigen::Isometry3d& pose) {
+    const Eigen::Quaterniond q(pose.linear());
+    return PoseBlock{{q.x(), q.y(), q.z(), q.w()}, {pose.translation().x(), pose.translation().y(), pose.translation().z()}};
+  };
+  const PoseBlock from = block(poses[e.from]), to = block(poses[e.to]);
+  double residual[6];
+  EdgeResidual(e.relative, e.information, scale)(from.q, from.t, to.q, to.t, residual);
+  double sum = 0;
+  for (double r : residual) sum += r * r;
+  return sum;
+}
+
+// The direction of translation an edge fixes best: the strongest eigenvector of its translation
+// information with the rotation marginalised out.
+Eigen::Vector3d bestFixedDirection(const Information& information) {
+  const Eigen::Matrix3d rr = information.topLeftCorner<3, 3>(), rt = information.topRightCorner<3, 3>();
+  const Eigen::Matrix3d marginal = information.bottomRightCorner<3, 3>() - rt.transpose() * rr.ldlt().solve(rt);
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(marginal).eigenvectors().col(2);
+}
+
+// The priors' sigma: along an edge's best-fixed direction the edge is far more accurate than
+// the priors, so the difference there between the priors' relative pose and the edge's is the
+// error of two priors. The median over edges, as the standard deviation of one prior (the
+// median of a chi-square of one degree of freedom is 0.455). Nothing with fewer than 3 edges.
+std::optional<double> priorSigmaFromEdges(const std::vector<PoseGraphEdge>& edges, const std::vector<PosePrior>& priors) {
+  std::vector<const PosePrior*> of_scan;
+  for (const PosePrior& p : priors) {
+    if (of_scan.size() <= p.scan) of_scan.resize(p.scan + 1, nullptr);
+    of_scan[p.scan] = &p;
+  }
+  std::vector<double> squares;
+  for (const PoseGraphEdge& e : edges) {
+    const PosePrior* from = e.from < of_scan.size() ? of_scan[e.from] : nullptr;
+    const PosePrior* to = e.to < of_scan.size() ? of_scan[e.to] : nullptr;
+    if (!from || !to) continue;
+    const Eigen::Vector3d difference = (e.relative.inverse() * (to->pose.inverse() * from->pose)).translation();
+    squares.push_back(std::pow(difference.dot(bestFixedDirection(e.information)), 2));
+  }
+  if (squares.size() < 3) return std::nullopt;
+  std::nth_element(squares.begin(), squares.begin() + long(squares.size() / 2), squares.end());
+  return std::sqrt(squares[squares.size() / 2] / (2 * 0.455));
+}
+
 }  // namespace
 
 std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
@@ -123,6 +171,22 @@ std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isomet
     poses[i].translation() = Eigen::Vector3d(blocks[i].t[0], blocks[i].t[1], blocks[i].t[2]);
   }
   return poses;
+}
+
+std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
+                                                        std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
+                                                        const PoseGraphParams& params, PoseGraphWeights* weights) {
+  const std::optional<double> prior_sigma = priorSigmaFromEdges(edges, priors);
+  if (!prior_sigma) return optimisePoseGraph(initial, edges, priors, params);
+  const double sigma = std::max(params.min_prior_sigma, *prior_sigma);
+  for (PosePrior& p : priors) p.weight = 1 / (sigma * sigma);
+  const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params);
+  double chi_square = 0;
+  for (const PoseGraphEdge& e : edges) chi_square += edgeChiSquare(e, poses, params.metres_per_radian);
+  const double factor = std::max(1.0, chi_square / (6.0 * double(edges.size())));
+  for (PoseGraphEdge& e : edges) e.information /= factor;
+  if (weights) *weights = {factor, sigma};
+  return optimisePoseGraph(poses, edges, priors, params);
 }
 
 }  // namespace kitchenmap

@@ -30,6 +30,7 @@ struct PosePrior {
 struct PoseGraphParams {
   double metres_per_radian = 1.0;  // weighs translation against rotation error (the scene's scale)
   int max_iterations = 50;
+  double min_prior_sigma = 0.001;  // metres: optimiseWeighedPoseGraph never trusts a prior more
 };
 
 // The poses (scan frame -> world) that best agree with the edges and the priors, from `initial`.
@@ -37,5 +38,25 @@ struct PoseGraphParams {
 std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                  const std::vector<PoseGraphEdge>& edges,
                                                  const std::vector<PosePrior>& priors, const PoseGraphParams& params);
+
+// How much the edges and the priors were trusted in the end.
+struct PoseGraphWeights {
+  double edge_variance_factor = 1;  // the edges' information was divided by this (>= 1)
+  double prior_sigma = 0;           // metres: the priors' estimated accuracy; 0: their own weights kept
+};
+
+// Solves the graph twice, weighing edges against priors by how well each agrees with the rest
+// (variance component estimation). A registration's Hessian claims far more than it knows: along
+// a row of plain fronts it fixes the motion to a millimetre where the result is centimetres off,
+// and so the priors, however good, would never count; and a sensor pose's accuracy is rarely
+// known. First the priors' sigma is estimated from how far the priors' relative poses are from the
+// edges' along each edge's best-fixed direction of translation (the median over edges; at least
+// `min_prior_sigma`). After a solve with it, the edges' information is divided by their
+// chi-square per degree of freedom, and it is solved again. Good sensor poses are then kept along
+// the row, and poor ones corrected where the scans can tell. Without priors, or with fewer than 3
+// edges between poses with priors, this is optimisePoseGraph.
+std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
+                                                        std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
+                                                        const PoseGraphParams& params, PoseGraphWeights* weights = nullptr);
 
 }  // namespace kitchenmap

@@ -200,6 +200,9 @@ std::string reportOf(const MapResult& r) {
   for (const auto& s : map["scans"])
     md << "| " << s["file"].get<std::string>() << " | " << s["state"].get<std::string>() << " | " << s["status"].get<std::string>()
        << " | " << s["fitness"].get<double>() << " | " << 1000 * s["rmse"].get<double>() << " |\n";
+  if (r.merged.weights.prior_sigma > 0)
+    md << "\nThe pose graph found the sensor poses good to " << 1000 * r.merged.weights.prior_sigma
+       << " mm and weighed the registrations " << r.merged.weights.edge_variance_factor << " times less than their fits claim.\n";
   md << "\n" << (r.left_out.empty() ? std::string("Every scan was merged.\n") : "Left out of the model:\n");
   for (const std::string& l : r.left_out) md << "- " << l << "\n";
   md << "\n## Timings\n\n| stage | seconds |\n|---|---|\n";

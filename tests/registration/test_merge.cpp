@@ -1,5 +1,5 @@
-// Multi-view registration: the pose graph on exact chains, and whole sessions cut from a real
-// fragment with known poses.
+// Multi-view registration: the pose graph on exact chains and on a row whose registrations or
+// sensor poses err, and whole sessions cut from a real fragment with known poses.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -7,6 +7,7 @@
 
 #include "core/cloud_io.h"
 #include "core/pose_json.h"
+#include "core/random.h"
 #include "registration/merge.h"
 #include "simulation/simulated_session.h"
 #include "tests/support/ground_truth.h"
@@ -63,6 +64,66 @@ TEST(PoseGraph, PriorsAloneAreKept) {
   const auto solved = optimisePoseGraph(start, {}, priors, PoseGraphParams{});
   for (std::size_t i = 0; i < truth.size(); ++i)
     EXPECT_LT(truth::translationError(solved[i].matrix(), truth[i].matrix()), 1e-6) << i;
+}
+
+// Eight scans 0.5 m apart along a row (x), with edges to the next two before each, as along a
+// row of plain fronts: an edge fixes y, z and the rotation to a tenth of a millimetre but errs
+// along the row by up to `row_error` metres, where its information claims a millimetre.
+struct Row {
+  std::vector<Eigen::Isometry3d> truth;
+  std::vector<PoseGraphEdge> edges;
+};
+
+Row rowOfScans(double row_error, Random& random) {
+  Row row;
+  for (int i = 0; i < 8; ++i) row.truth.push_back(pose(3 * i, {0, 0, 1}, {0.5 * i, 0.1 * std::sin(i), 0}));
+  Information claimed = Information::Identity() * 1e8;
+  claimed(3, 3) = 1e6;  // translation along the row (in the scans' frames, which turn a little)
+  for (std::size_t i = 1; i < row.truth.size(); ++i)
+    for (std::size_t j = i - std::min<std::size_t>(i, 2); j < i; ++j) {
+      const Eigen::Vector3d error(row_error * (2 * random.uniform() - 1), 1e-4 * random.gaussian(), 1e-4 * random.gaussian());
+      const Eigen::Isometry3d relative = row.truth[j].inverse() * row.truth[i] * pose(0, {0, 0, 1}, error);
+      row.edges.push_back({i, j, relative, claimed});
+    }
+  return row;
+}
+
+double worstError(const std::vector<Eigen::Isometry3d>& solved, const std::vector<Eigen::Isometry3d>& truth) {
+  double worst = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, truth::translationError(solved[i].matrix(), truth[i].matrix()));
+  return worst;
+}
+
+TEST(PoseGraph, GoodSensorPosesAreKeptWhereTheRegistrationsErrAlongARow) {
+  Random random(3, 0);
+  const Row row = rowOfScans(0.03, random);
+  std::vector<PosePrior> priors;
+  for (std::size_t i = 0; i < row.truth.size(); ++i) priors.push_back({i, row.truth[i], 1 / (0.05 * 0.05)});
+  // As the registrations claim, the edges outweigh priors of 5 cm, and the row drifts.
+  EXPECT_GT(worstError(optimisePoseGraph(row.truth, row.edges, priors, PoseGraphParams{}), row.truth), 0.01);
+  PoseGraphWeights weights;
+  const auto solved = optimiseWeighedPoseGraph(row.truth, row.edges, priors, PoseGraphParams{}, &weights);
+  EXPECT_LT(worstError(solved, row.truth), 0.003);
+  EXPECT_GT(weights.edge_variance_factor, 10);
+  EXPECT_LE(weights.prior_sigma, 0.002);
+}
+
+TEST(PoseGraph, PoorSensorPosesGiveWayToTheRegistrations) {
+  Random random(4, 0);
+  const Row row = rowOfScans(0.001, random);  // the registrations are as good as they claim
+  std::vector<PosePrior> priors;
+  for (std::size_t i = 0; i < row.truth.size(); ++i) {
+    const Eigen::Vector3d off(0.04 * random.gaussian(), 0.04 * random.gaussian(), 0.04 * random.gaussian());
+    priors.push_back({i, pose(0, {0, 0, 1}, off) * row.truth[i], 1 / (0.001 * 0.001)});  // claimed: 1 mm
+  }
+  PoseGraphWeights weights;
+  const auto solved = optimiseWeighedPoseGraph(row.truth, row.edges, priors, PoseGraphParams{}, &weights);
+  EXPECT_GT(weights.prior_sigma, 0.02);
+  // The poses may move together (the priors say little about where the whole row is), but not apart.
+  for (std::size_t i = 1; i < row.truth.size(); ++i) {
+    const Eigen::Isometry3d step = solved[i - 1].inverse() * solved[i], true_step = row.truth[i - 1].inverse() * row.truth[i];
+    EXPECT_LT(truth::translationError(step.matrix(), true_step.matrix()), 0.003) << i;
+  }
 }
 
 // Three overlapping crops of fragment.pcd, each expressed in its own frame.
