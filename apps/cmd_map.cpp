@@ -36,7 +36,9 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_option("-o,--out", o->out, "Output directory (replaced as a whole when the run succeeds)")->required();
   sub->add_option("--model", o->map.object_model, "Object classifier model file (from train)")->capture_default_str();
   sub->add_flag("--no-classify", o->no_classify, "Leave the objects' class unknown");
-  sub->add_option("--prior-sigma", o->map.merge.prior_sigma, "How far a known sensor pose may be off, in metres")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--prior-sigma", o->map.merge.prior_sigma,
+                  "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "
+                  "(fewer than 3 registrations between known poses)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--trust-poses", o->map.merge.trust_poses, "When every scan has a sensor pose, use those poses without registering");
   sub->add_option("--model-voxel", o->map.merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--obstacle-resolution", o->map.obstacle_resolution, "OctoMap leaf size in metres")->capture_default_str();

@@ -29,7 +29,9 @@ void addMergeCommand(CLI::App& app, Run& run) {
   sub->add_option("--loop-closures", o->merge.loop_closures, "Earlier, non-neighbouring scans each scan is also registered against when they overlap")->capture_default_str();
   sub->add_option("--model-voxel", o->merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--model-normal-radius", o->merge.model_normal_radius, "Neighbourhood radius of the fused model's normals in metres")->capture_default_str();
-  sub->add_option("--prior-sigma", o->merge.prior_sigma, "How far a known sensor pose may be off, in metres (its weight in the pose graph)")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--prior-sigma", o->merge.prior_sigma,
+                  "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "
+                  "(fewer than 3 registrations between known poses)")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--trust-poses", o->merge.trust_poses, "When every scan has a sensor pose, fuse the scans at those poses without registering them");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addRegistrationOptions(*sub, o->merge.registration);
