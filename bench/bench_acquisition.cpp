@@ -1,7 +1,7 @@
 // Acquisition stage against PCL, side by side in one run: statistical outlier removal and normal
 // estimation on the same cloud with the same parameters. Prints time ratios and agreement.
 //
-//   build/bench/bench_acquisition [CLOUD] [--repeats N] [--threads N]
+// Usage: kUsage below, which --help prints.
 #include <algorithm>
 #include <chrono>
 #include <utility>
@@ -17,12 +17,16 @@
 #include <pcl/filters/statistical_outlier_removal.h>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "core/cloud_io.h"
 #include "core/features.h"
 #include "core/normals.h"
 #include "core/outlier_removal.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_acquisition [CLOUD] [--repeats N] [--threads N]\n";
+
 using namespace kitchenmap;
 using bench::fastestAlternating;
 
@@ -114,6 +118,7 @@ void compareBoundaries(const Cloud& cloud, int repeats, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   std::string path = std::string(KITCHENMAP_SHARED_DATA) + "/real/table_scene_lms400.pcd";
   int repeats = 9;
   int threads = 2;

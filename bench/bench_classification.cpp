@@ -2,9 +2,7 @@
 // meshes in ../shared/data/meshes/; SVM beside k-NN and naive Bayes on the same split; feature
 // timing beside PCL's PFH and FPFH on the same points.
 //
-//   build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2] [--outlier-stddev D]
-//                                     [--resample-step S] [--osd-only [--model MODEL]]
-//   build/bench/bench_classification --known-objects [--views 10]
+// Usage: kUsage below, which --help prints.
 //
 // Training: `make-meshes` shapes (per-class meshes per class), sampled as `train` samples them.
 // Test: for each real mesh, `views` partial views from random viewpoints above the horizon with
@@ -22,6 +20,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "classification/known_object.h"
 #include "classification/model_file.h"
 #include "classification/training.h"
@@ -33,6 +32,11 @@
 #include "simulation/kitchenware.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_classification [--per-class 20] [--views 10] [--threads 2] [--outlier-stddev D]\n"
+    "                                  [--resample-step S] [--osd-only [--model MODEL]]\n"
+    "build/bench/bench_classification --known-objects [--views 10]\n";
+
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
@@ -193,6 +197,7 @@ void testKnownObjects(const std::vector<MeshFile>& meshes, int views) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   int per_class = 20, views = 10, threads = 2;
   bool osd_only = false, known_objects = false;
   std::string osd_model = KITCHENMAP_DATA_DIR "/object_model.json";

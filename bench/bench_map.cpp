@@ -1,14 +1,13 @@
 // The end-to-end job (`kitchenmap map`) on simulated sessions of growing size: time, peak memory
 // and the scores of `kitchenmap evaluate`.
 //
-//   build/bench/bench_map [--scans 4,8,16,32] [--columns 448] [--rows 336] [--hide-poses 0|1] [--threads 2]
-//                         [--mesh-dir DIR] [--seed N] [--open 0|1]
+// Usage: kUsage below, which --help prints.
 //
 // Each session: the procedural kitchen of seed 1 seen by the RGB-D camera (448 x 336, about 150k
 // points a scan) from N poses along the row. Each size runs in a child process so that its peak
 // memory (maximum resident set) is its own; the default classifier of data/ labels the objects.
-// --mesh-dir: DIR/<class>/ meshes stand in for half of the simulator's objects (plain closed
-// cylinders and boxes otherwise); --seed: another kitchen; --open 1: the same path again with
+// --mesh-dir: DIR/<class>/ meshes stand in for half of the simulator's objects (procedural
+// kitchenware otherwise); --seed: another kitchen; --open 1: the same path again with
 // fronts 0 and 2 opened (state `open`), so that the map tells how they move.
 #include <cstdio>
 #include <cstring>
@@ -21,11 +20,16 @@
 #include <unistd.h>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "semantic_map/map_job.h"
 #include "simulation/evaluate.h"
 #include "simulation/simulated_session.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_map [--scans 4,8,16,32] [--columns 448] [--rows 336] [--hide-poses 0|1] [--threads 2]\n"
+    "                      [--mesh-dir DIR] [--seed N] [--open 0|1]\n";
+
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
@@ -77,6 +81,7 @@ void runOne(int views, const Options& o, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--columns")) o.columns = std::atoi(argv[i + 1]);

@@ -1,6 +1,6 @@
 // Multi-view registration (merge) against exact ground truth, for growing sessions.
 //
-//   build/bench/bench_merge [--scans 4,8,16,32] [--threads N] [--per-scan 1]
+// Usage: kUsage below, which --help prints.
 //
 // Each session is simulated (simulation/): the same procedural kitchen (seed 1) seen by a
 // 320x240 RGB-D camera from N poses along the cabinet row. It is merged twice: with the poses
@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "core/random.h"
 #include "core/session.h"
 #include "registration/merge.h"
@@ -20,6 +21,9 @@
 #include "tests/support/ground_truth.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_merge [--scans 4,8,16,32] [--threads N] [--per-scan 1]\n";
+
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
@@ -54,6 +58,7 @@ void report(const std::string& label, const Session& session, const std::vector<
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   std::vector<int> sizes = {4, 8, 16, 32};
   int threads = 2;
   bool per_scan = false;

@@ -1,8 +1,6 @@
 // Registration against PCL, side by side in one run, scored against exact ground truth.
 //
-//   build/bench/bench_registration [--section bunny|basin|colour|all] [--starts N] [--threads N]
-//                                  [--color-weight VOXELS_PER_CIELAB_UNIT] [--ours-only 1]
-//                                  [--basin-data bunny|fragment|both] [--pcl-voxel-factor F]
+// Usage: kUsage below, which --help prints.
 //
 // bunny:  bun045 -> bun000 (34 degrees apart) from the identity start: RnDICP's whole pipeline
 //         (outlier removal, normals, reduction, initialisation, ICP) from the clouds as read, vs
@@ -26,6 +24,7 @@
 #include <pcl/registration/icp.h>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "core/cloud_io.h"
 #include "core/random.h"
 #include "core/weighted_ransac.h"
@@ -33,6 +32,11 @@
 #include "tests/support/ground_truth.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_registration [--section bunny|basin|colour|all] [--starts N] [--threads N]\n"
+    "                               [--color-weight VOXELS_PER_CIELAB_UNIT] [--ours-only 1]\n"
+    "                               [--basin-data bunny|fragment|both] [--pcl-voxel-factor F]\n";
+
 using namespace kitchenmap;
 using bench::fastestAlternating;
 
@@ -285,6 +289,7 @@ void colourSection(int starts, const RegistrationParams& base) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   std::string section = "all";
   int starts = 100;
   BasinOptions basin;

@@ -1,10 +1,9 @@
 // RMLS against PCL's MovingLeastSquares on surfaces of known geometry, side by side in one run:
 // error to the true surface (RMS, 95th percentile), coverage within 2 steps, and time.
 //
-//   build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only] [--surface NAME] [--seed N]
-// (the analytic plane, sphere and cylinder, then one real mesh per class from ../shared/data/meshes;
-// --surface keeps the surfaces whose name contains NAME, --seed draws other noise and outliers)
-//   build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]
+// Usage: kUsage below, which --help prints. The surfaces: the analytic plane, sphere and
+// cylinder, then one real mesh per class from ../shared/data/meshes; --surface keeps the surfaces
+// whose name contains NAME, --seed draws other noise and outliers.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -29,6 +28,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "core/cloud_io.h"
 
 #include "resampling/rmls.h"
@@ -37,6 +37,10 @@
 #include "simulation/surfaces.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only] [--surface NAME] [--seed N]\n"
+    "build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]\n";
+
 using namespace kitchenmap;
 using bench::secondsOf;
 
@@ -199,6 +203,7 @@ void runTableScene(const std::string& path, double step) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   double step = 0.005;
   int repeats = 3;
   std::string real;

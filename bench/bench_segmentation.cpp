@@ -1,7 +1,7 @@
 // Environment modelling on simulated kitchens, scored against their ground truth, and the plane
 // fit beside PCL's SACSegmentation on the same models.
 //
-//   build/bench/bench_segmentation [--seeds 20] [--views 8] [--threads 2]
+// Usage: kUsage below, which --help prints.
 //
 // Seed k: a tilting laser when k is odd, else the 640x480 RGB-D camera (colourless when k is a
 // multiple of 4); 3-6 base units; fronts 0 and 2 opened in a second pass. Each session is fused at
@@ -19,6 +19,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "bench/timing.h"
+#include "bench/usage.h"
 #include "core/random.h"
 #include "core/session.h"
 #include "core/weighted_ransac.h"
@@ -28,6 +29,9 @@
 #include "simulation/simulated_session.h"
 
 namespace {
+constexpr const char* kUsage =
+    "build/bench/bench_segmentation [--seeds 20] [--views 8] [--threads 2]\n";
+
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
@@ -110,6 +114,7 @@ void comparePlaneFits(const Cloud& cloud, std::uint64_t seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   int seeds = 20, views = 8, threads = 2;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
