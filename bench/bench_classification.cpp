@@ -56,7 +56,6 @@ LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std
                       const FeatureParams& features, std::vector<Cloud>* clouds) {
   LabelledSet set;
   set.classes = classes;
-  set.histograms = features.histograms();
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const sim::TriangleMesh mesh = sim::readMeshStanding(meshes[m].path);
     Random random(77, m);

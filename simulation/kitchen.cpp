@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/random.h"
+#include "simulation/detail/draws.h"
 #include "simulation/kitchenware.h"
 #include "simulation/mesh_io.h"
 
@@ -21,7 +22,7 @@ constexpr double kWallCabinetBottom = 1.45, kWallCabinetTop = 2.15, kWallCabinet
 
 using Colour = std::array<std::uint8_t, 3>;
 
-double between(Random& r, double lo, double hi) { return lo + (hi - lo) * r.uniform(); }
+using kitchenmap::detail::between;
 
 Eigen::Isometry3d at(const Eigen::Vector3d& t, double yaw = 0) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();

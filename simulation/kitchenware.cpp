@@ -3,17 +3,12 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "simulation/detail/draws.h"
 
 namespace kitchenmap::sim {
 namespace {
 
-double between(Random& r, double lo, double hi) { return lo + (hi - lo) * r.uniform(); }
-
-Eigen::Isometry3d at(const Eigen::Vector3d& t) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = t;
-  return p;
-}
+using kitchenmap::detail::between;
 
 // An open vessel: outside from the foot up to the rim, inside back down to the floor. `outer(s)`
 // gives the outer radius at height share s in [0, 1].
@@ -79,7 +74,7 @@ TriangleMesh handle(double x0, double z0, double z1, double reach, double tube) 
   for (int k = 0; k < steps; ++k) {
     const double a = -M_PI / 2 + M_PI * (k + 0.5) / steps;
     const Eigen::Vector3d c(x0 + reach * std::cos(a), 0, zc + rz * std::sin(a));
-    m.append(makeBox({tube, tube, M_PI * rz / steps + tube}), at(c), 0);
+    m.append(makeBox({tube, tube, M_PI * rz / steps + tube}), Eigen::Isometry3d(Eigen::Translation3d(c)), 0);
   }
   return m;
 }

@@ -8,6 +8,9 @@
 
 namespace kitchenmap::detail {
 
+// A number drawn uniformly from [lo, hi).
+inline double between(Random& r, double lo, double hi) { return lo + (hi - lo) * r.uniform(); }
+
 inline Eigen::Vector3d uniformVector(Random& r) {
   Eigen::Vector3d v;
   for (int axis = 2; axis >= 0; --axis) v[axis] = r.uniform();
