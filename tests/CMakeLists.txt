@@ -41,7 +41,7 @@ target_link_libraries(test_registration PRIVATE kitchenmap_test_support kitchenm
   kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_registration DISCOVERY_TIMEOUT 60)
 
-add_executable(test_simulation simulation/test_simulation.cpp)
+add_executable(test_simulation simulation/test_simulation.cpp simulation/test_meshes.cpp)
 target_link_libraries(test_simulation PRIVATE kitchenmap_test_support kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_simulation DISCOVERY_TIMEOUT 60)
 

@@ -1,6 +1,5 @@
 // Object classification: the pair features against PCL's, invariance of the object features,
-// mesh files of every format, the procedural meshes, the scaling of histogram features, and a
-// small training run end to end.
+// object meshes, the scaling of histogram features, and a small training run end to end.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -14,16 +13,11 @@
 #include "core/errors.h"
 #include "simulation/kitchenware.h"
 #include "simulation/mesh.h"
+#include "simulation/mesh_surface.h"
 #include "tests/support/test_support.h"
 
 namespace kitchenmap {
 namespace {
-
-double meshArea(const sim::TriangleMesh& m) {
-  double area = 0;
-  for (const auto& f : m.faces) area += (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).norm() / 2;
-  return area;
-}
 
 TEST(PairFeatures, EqualPclsComputePairFeaturesOnTheBunny) {
   // ../shared/data/README.md: PCL's unit test values for points 0 and 12 of bun0.pcd, in PCL's
@@ -121,58 +115,6 @@ TEST(ObjectFeatures, TellALiddedCanFromAnOpenMugSeenFromAbove) {
   EXPECT_GT(mug[2], 0.2);
 }
 
-TEST(MeshFiles, EveryFormatGivesTheSameTriangles) {
-  test::ScratchDir dir;
-  // A unit square as one quad with v/vt/vn indices, and the same as OFF, ascii STL and PLY.
-  test::writeText(dir.file("quad.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\n");
-  test::writeText(dir.file("quad.off"), "OFF\n# a square\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
-  test::writeText(dir.file("quad.stl"),
-                  "solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
-                  "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid q\n");
-  test::writeText(dir.file("quad.ply"), "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-                                        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
-  for (const char* name : {"quad.obj", "quad.off", "quad.stl", "quad.ply"}) {
-    const sim::TriangleMesh m = sim::readMesh(dir.file(name));
-    EXPECT_EQ(m.faces.size(), 2u) << name;
-    EXPECT_NEAR(meshArea(m), 1.0, 1e-9) << name;
-  }
-  // Written as binary PLY and read back.
-  Random random(1, 0);
-  const sim::TriangleMesh bowl = sim::makeKitchenware("bowl", random);
-  sim::writePlyMesh(dir.file("bowl.ply"), bowl);
-  EXPECT_NEAR(meshArea(sim::readMesh(dir.file("bowl.ply"))), meshArea(bowl), 1e-6);
-  test::writeText(dir.file("broken.obj"), "v 0 0 0\nf 1 2 3\n");
-  EXPECT_THROW(sim::readMesh(dir.file("broken.obj")), InputError);
-}
-
-TEST(MeshFiles, TheSharedMeshesStandUprightInMetres) {
-  // The bowl has quads; the mug is in centimetres.
-  const sim::TriangleMesh bowl = sim::readMeshStanding(test::sharedData("meshes/bowl/evo_bowl.obj"));
-  const sim::TriangleMesh mug = sim::readMeshStanding(test::sharedData("meshes/mug/mujoco_mug_cm.obj"));
-  for (const auto* m : {&bowl, &mug}) {
-    const Eigen::AlignedBox3d box = sim::bounds(*m);
-    EXPECT_NEAR(box.min().z(), 0, 1e-9);
-    EXPECT_LT(box.sizes().maxCoeff(), 0.4);
-    EXPECT_GT(box.sizes().maxCoeff(), 0.05);
-  }
-}
-
-TEST(ProceduralMeshes, StandOnTheTableAtKitchenwareSizes) {
-  for (const std::string& cls : sim::defaultClasses())
-    for (std::uint64_t k = 0; k < 10; ++k) {
-      Random random(3, k);
-      const sim::TriangleMesh m = sim::makeKitchenware(cls, random);
-      const Eigen::AlignedBox3d box = sim::bounds(m);
-      EXPECT_NEAR(box.min().z(), 0, 1e-9) << cls;
-      EXPECT_GT(box.sizes().maxCoeff(), 0.04) << cls;
-      EXPECT_LT(box.sizes().maxCoeff(), 0.40) << cls;
-      EXPECT_GT(meshArea(m), 0.001) << cls;
-    }
-  Random random(1, 0);
-  EXPECT_THROW(sim::makeKitchenware("teapot", random), InputError);
-}
-
 TEST(ObjectMesh, AdvancingFrontRebuildsASampledSphere) {
   Cloud points;
   const int n = 2000;
@@ -185,7 +127,7 @@ TEST(ObjectMesh, AdvancingFrontRebuildsASampledSphere) {
   const sim::TriangleMesh mesh = reconstructSurface(points);
   EXPECT_EQ(mesh.vertices.size(), points.size());
   EXPECT_GT(mesh.faces.size(), std::size_t(1.9 * n));
-  EXPECT_NEAR(meshArea(mesh), 4 * M_PI * 0.05 * 0.05, 0.05 * 4 * M_PI * 0.05 * 0.05);
+  EXPECT_NEAR(sim::makeMeshSurface(mesh, "rebuilt sphere")->area(), 4 * M_PI * 0.05 * 0.05, 0.05 * 4 * M_PI * 0.05 * 0.05);
   EXPECT_TRUE(reconstructSurface(Cloud()).faces.empty());
 }
 
