@@ -1,6 +1,7 @@
 #pragma once
 // Order statistics used by the robust estimators.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -19,6 +20,18 @@ T quantile(std::vector<T> values, double fraction) {
 template <typename T>
 T median(std::vector<T> values) {
   return quantile(std::move(values), 0.5);
+}
+
+// The probability that `k` or more of `n` independent trials succeed, each with probability `p`.
+inline double binomialTail(int k, int n, double p) {
+  if (k <= 0) return 1;
+  if (k > n || p <= 0) return 0;
+  if (p >= 1) return 1;
+  double tail = 0;
+  for (int i = k; i <= n; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) + i * std::log(p) +
+                     (n - i) * std::log1p(-p));
+  return std::min(1.0, tail);
 }
 
 }  // namespace kitchenmap

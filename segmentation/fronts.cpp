@@ -202,34 +202,77 @@ double onShareAround(const PlaneImage& im, const Region& r, int width) {
   return total ? double(on) / total : 0;
 }
 
-// The level and spread of the cells' mean offsets around each cell (over blocks of cells and
+// Per cell, the points from the plane's back up to the handle depth: how many, and the sum of
+// their offsets from the plane.
+struct OffsetField {
+  std::vector<int> count;
+  std::vector<double> sum;
+  bool holds(int c) const { return count[c] >= 2; }
+  double mean(int c) const { return sum[c] / count[c]; }
+};
+
+OffsetField cellOffsets(const PlaneImage& im) { return {im.front_count, im.front_offset}; }
+
+// The same pooled over each cell and its 8 neighbours: where the sensors saw the plane from far
+// off, a cell holds a point or two whose noise hides a knob that nine cells' points show.
+OffsetField pooledOffsets(const PlaneImage& im) {
+  OffsetField pooled{std::vector<int>(im.front_count.size(), 0), std::vector<double>(im.front_offset.size(), 0.0)};
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s)
+      for (int dt = -1; dt <= 1; ++dt)
+        for (int ds = -1; ds <= 1; ++ds) {
+          if (!im.inside(s + ds, t + dt)) continue;
+          const int from = im.index(s + ds, t + dt), to = im.index(s, t);
+          pooled.count[to] += im.front_count[from], pooled.sum[to] += im.front_offset[from];
+        }
+  return pooled;
+}
+
+// The level and spread of a field's mean offsets around each cell (over blocks of cells and
 // their neighbours): where the plane is seen from farther off, or fits it a little less well,
 // noise alone lifts some cells as far out as a knob stands.
 class LocalLevel {
   static constexpr int kBlock = 10;  // cells
 
  public:
-  explicit LocalLevel(const PlaneImage& im) : bw_((im.width + kBlock - 1) / kBlock), bh_((im.height + kBlock - 1) / kBlock) {
+  LocalLevel(const PlaneImage& im, const OffsetField& field)
+      : width_(im.width), bw_((im.width + kBlock - 1) / kBlock), bh_((im.height + kBlock - 1) / kBlock) {
     level_.assign(std::size_t(bw_) * bh_, 0.0), spread_.assign(level_.size(), 0.0);
     for (int bt = 0; bt < bh_; ++bt)
       for (int bs = 0; bs < bw_; ++bs) {
         std::vector<double> means;
         for (int t = (bt - 1) * kBlock; t < (bt + 2) * kBlock; ++t)
           for (int s = (bs - 1) * kBlock; s < (bs + 2) * kBlock; ++s)
-            if (im.inside(s, t) && im.front_count[im.index(s, t)] >= 2)
-              means.push_back(meanOffset(im, im.index(s, t)));
+            if (im.inside(s, t) && field.holds(im.index(s, t))) means.push_back(field.mean(im.index(s, t)));
         if (means.size() < 20) continue;
         const double m = median(means);
         for (double& v : means) v = std::abs(v - m);
         level_[bt * bw_ + bs] = m, spread_[bt * bw_ + bs] = 1.4826 * median(means);
       }
   }
-  double level(int s, int t) const { return level_[(t / kBlock) * bw_ + s / kBlock]; }
-  double spread(int s, int t) const { return spread_[(t / kBlock) * bw_ + s / kBlock]; }
+  double level(int c) const { return level_[block(c)]; }
+  double spread(int c) const { return spread_[block(c)]; }
 
  private:
-  int bw_, bh_;
+  int block(int c) const { return (c / width_ / kBlock) * bw_ + (c % width_) / kBlock; }
+  int width_, bw_, bh_;
   std::vector<double> level_, spread_;
+};
+
+// A field's cells that stand out of its local level by `least` and by `spreads` local spreads.
+class Proudness {
+ public:
+  Proudness(const PlaneImage& im, OffsetField field) : field_(std::move(field)), local_(im, field_) {}
+  double spread(int c) const { return local_.spread(c); }
+  bool standsOut(int c, double least, double spreads) const {
+    if (!field_.holds(c)) return false;
+    const double out = field_.mean(c) - local_.level(c);
+    return out >= least && out >= spreads * local_.spread(c);
+  }
+
+ private:
+  OffsetField field_;
+  LocalLevel local_;
 };
 
 // Handles: compact groups of cells whose points stand out of the plane on average (robust to
@@ -238,20 +281,23 @@ class LocalLevel {
 // cells stand `height` and three local spreads; cells within two of those that stand out less,
 // down to `rim_height` (by as much less as the spread is wide) and two spreads, belong to it too:
 // a knob 3 cm across fills few cells wholly, and the cells it half fills fall short of `height`.
+// Where the cells' noise hides a handle's height (three spreads exceed it), their pooled
+// neighbourhoods are tried too: sparse noisy views show a knob only in the pool. (Elsewhere
+// pools only lift the edges of panels standing out a little; pools along strips, tried for
+// bars one cell wide, also lift the sensor's small clusters of dust in front of a surface.)
 std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height, double rim_height) {
   constexpr double kHandleSolidity = 0.2;
-  const LocalLevel local(im);
-  const auto standsOut = [&](int c, double least, double spreads) {
-    if (im.front_count[c] < 2) return false;
-    const int s = c % im.width, t = c / im.width;
-    const double out = meanOffset(im, c) - local.level(s, t);
-    return out >= least && out >= spreads * local.spread(s, t);
+  const Proudness cells(im, cellOffsets(im)), pooled(im, pooledOffsets(im));
+  const auto standsOut = [&](int c, double least, double spreads, bool rim) {
+    const auto at = [&](const Proudness& field) {
+      return field.standsOut(c, rim ? std::max(least, height - field.spread(c)) : least, spreads);
+    };
+    return at(cells) || (3 * cells.spread(c) > height && at(pooled));
   };
   std::vector<bool> proud(im.on.size(), false), rim(im.on.size(), false);
-  for (int c = 0; c < int(proud.size()); ++c) proud[c] = standsOut(c, height, 3);
+  for (int c = 0; c < int(proud.size()); ++c) proud[c] = standsOut(c, height, 3, false);
   const std::vector<bool> near_proud = dilated(im, dilated(im, proud));
-  for (int c = 0; c < int(rim.size()); ++c)
-    rim[c] = near_proud[c] && standsOut(c, std::max(rim_height, height - local.spread(c % im.width, c / im.width)), 2);
+  for (int c = 0; c < int(rim.size()); ++c) rim[c] = near_proud[c] && standsOut(c, rim_height, 2, true);
   const std::vector<bool> grown = dilated(im, rim);  // a bar seen in pieces (its posts shadow it) is one handle
   std::vector<ImageHandle> handles;
   const double cell = im.cell;
@@ -336,6 +382,14 @@ RowSpan rowsOnPlane(const PlaneImage& im, double step) {
   return span;
 }
 
+// The handles that lie wholly on the rows of the plane: what stands proud below a counter's edge
+// (its underside, a lip) is no handle, and would mark its cells as part of a front.
+std::vector<ImageHandle> handlesOnRows(std::vector<ImageHandle> handles, const RowSpan& rows) {
+  const auto off = [&](const ImageHandle& h) { return !rows.contains(int(h.extent.t0)) || !rows.contains(int(h.extent.t1) - 1); };
+  handles.erase(std::remove_if(handles.begin(), handles.end(), off), handles.end());
+  return handles;
+}
+
 // Occupied cells: points on the plane or a handle, small holes (most neighbours occupied) closed.
 std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>& handles, const RowSpan& rows) {
   std::vector<bool> occupied(im.on.size(), false);
@@ -354,32 +408,50 @@ std::vector<bool> occupancy(const PlaneImage& im, const std::vector<ImageHandle>
   return closed;
 }
 
+// Gap cells: where clearly more points lie behind the plane than elsewhere on it - two at
+// least, a good share of the cell's, and more than chance puts there at the share behind the
+// plane's occupied cells (noise, mixed returns at handles). In a cell seen sparsely, a point or
+// two of noise behind the plane are half its points, and such cells lined up by chance would
+// cut fronts.
+std::vector<bool> gapCells(const PlaneImage& im, const std::vector<bool>& occupied) {
+  constexpr double kChance = 0.01;  // of a cell's count behind the plane
+  std::vector<double> ratios;
+  long seen_all = 0, behind_all = 0;
+  for (std::size_t c = 0; c < occupied.size(); ++c) {
+    const int seen = im.on[c] + im.behind[c];
+    if (seen >= 2) ratios.push_back(double(im.behind[c]) / double(seen));
+    if (occupied[c]) seen_all += seen, behind_all += im.behind[c];
+  }
+  const double background = ratios.empty() ? 0 : median(ratios);
+  std::vector<double> deviations;
+  for (double r : ratios) deviations.push_back(std::abs(r - background));
+  const double spread = deviations.empty() ? 0 : 1.4826 * median(std::move(deviations));
+  const double gap_level = background + std::max(0.25, 4 * spread);
+  const double behind_share = seen_all > 0 ? double(behind_all) / double(seen_all) : 0;
+  std::vector<bool> gap(occupied.size(), false);
+  for (std::size_t c = 0; c < gap.size(); ++c) {
+    const int seen = im.on[c] + im.behind[c];
+    gap[c] = im.behind[c] >= 2 && double(im.behind[c]) / seen >= gap_level &&
+             binomialTail(im.behind[c], seen, behind_share) < kChance;
+  }
+  return gap;
+}
+
 // Edge points: the border of the occupied cells (except around handles, whose shadow is no
-// edge) and the gap cells, where clearly more points lie behind the plane than elsewhere on it.
+// edge) and the gap cells.
 EdgeEvidence edgeEvidence(const PlaneImage& im, const std::vector<bool>& occupied, const std::vector<ImageHandle>& handles) {
   EdgeEvidence e;
   e.border.assign(occupied.size(), false);
-  e.gap.assign(occupied.size(), false);
+  e.gap = gapCells(im, occupied);
   e.edge.assign(occupied.size(), false);
   std::vector<bool> shadow(occupied.size(), false);
   for (const ImageHandle& h : handles)
     for (int t = int(h.extent.t0) - 3; t < int(h.extent.t1) + 3; ++t)
       for (int s = int(h.extent.s0) - 3; s < int(h.extent.s1) + 3; ++s)
         if (im.inside(s, t)) shadow[im.index(s, t)] = true;
-  std::vector<double> ratios;
-  for (std::size_t c = 0; c < occupied.size(); ++c)
-    if (im.on[c] + im.behind[c] >= 2) ratios.push_back(double(im.behind[c]) / double(im.on[c] + im.behind[c]));
-  const double background = ratios.empty() ? 0 : median(ratios);
-  std::vector<double> deviations;
-  for (double r : ratios) deviations.push_back(std::abs(r - background));
-  const double spread = deviations.empty() ? 0 : 1.4826 * median(std::move(deviations));
-  const double gap_level = background + std::max(0.25, 4 * spread);
   for (int t = 0; t < im.height; ++t)
     for (int s = 0; s < im.width; ++s) {
       const int c = im.index(s, t);
-      const int seen = im.on[c] + im.behind[c];
-      const double ratio = seen > 0 ? double(im.behind[c]) / seen : 0;
-      e.gap[c] = im.behind[c] >= 1 && ratio >= gap_level;
       e.border[c] = !e.gap[c] && occupied[c] && !shadow[c] &&
                     (!im.inside(s - 1, t) || !im.inside(s + 1, t) || !im.inside(s, t - 1) || !im.inside(s, t + 1) ||
                      !occupied[im.index(s - 1, t)] || !occupied[im.index(s + 1, t)] || !occupied[im.index(s, t - 1)] ||
@@ -527,6 +599,14 @@ class Layout {
     return std::min(cost, kUnexplained);
   }
 
+  // Whether two handles are at one height, on fronts side by side: their extents overlap in
+  // height or miss each other by less than the tolerance (a door's bar ending where the next
+  // door's knob begins). Stacked fronts are a front's height apart.
+  bool sideBySide(const ImageHandle& x, const ImageHandle& y) const {
+    const double apart = std::max(x.extent.t0, y.extent.t0) - std::min(x.extent.t1, y.extent.t1);
+    return apart < p_.handle_tolerance / p_.cell;
+  }
+
   // The cost of a column [a, b) over the rows of r; infinite where it cannot be one.
   double columnCost(const Region& r, double a, double b) const {
     const Region column{a, b, r.t0, r.t1};
@@ -539,8 +619,7 @@ class Layout {
       cost += handleCost(*inside[i], a, b);
       // Handles side by side at one height are on two fronts, so in two columns.
       for (std::size_t j = 0; j < i; ++j)
-        if (std::min(inside[i]->extent.t1, inside[j]->extent.t1) > std::max(inside[i]->extent.t0, inside[j]->extent.t0))
-          cost += kUnexplained;
+        if (sideBySide(*inside[i], *inside[j])) cost += kUnexplained;
     }
     return cost;
   }
@@ -627,7 +706,7 @@ class Layout {
     const ImageHandle* upper = inside[0];
     const ImageHandle* lower = inside[1];
     const double below_top = r.t1 - upper->centre.y();
-    if (lower->extent.t1 >= upper->extent.t0) return false;  // side by side: the columns should have parted them
+    if (sideBySide(*lower, *upper)) return false;  // the columns should have parted them
     const bool lower_in_middle = std::abs(lower->centre.x() - (r.s0 + r.s1) / 2) * p_.cell <= p_.handle_tolerance;
     double at = lower->centre.y() + below_top;
     if (!lower_in_middle || at <= lower->extent.t1 || at >= upper->extent.t0) at = (lower->extent.t1 + upper->extent.t0) / 2;
@@ -653,13 +732,16 @@ std::array<double, 4> sidesSupport(const std::vector<bool>& flag, const PlaneIma
 }
 
 // Door or drawer from the front's shape and handle: a vertical bar, or a handle near a side
-// edge, belongs to a door; a front wider than tall and low belongs to a drawer.
+// edge, belongs to a door; a handle in the middle of the width and near the top of a front no
+// taller than a deep drawer (0.5 m), or a front wider than tall and low, to a drawer.
 std::string classify(const Region& r, const ImageHandle* handle, double cell) {
   const double w = r.width() * cell, h = r.height() * cell;
   if (handle) {
     if (handle->handle.vertical) return "cabinet";
     const double from_side = std::min(handle->centre.x() - r.s0, r.s1 - handle->centre.x()) / r.width();
     if (from_side < 0.25 && w > 0.25) return "cabinet";
+    const double below_top = (r.t1 - handle->centre.y()) / r.height();
+    if (from_side >= 0.4 && below_top <= 1.0 / 3 && h <= 0.5) return "drawer";
   }
   return w >= 1.1 * h && h <= 0.4 ? "drawer" : "cabinet";
 }
@@ -703,7 +785,7 @@ DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<d
 std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
   const PlaneImage im = imageOf(cloud, piece, p);
   const RowSpan rows = rowsOnPlane(im, p.off_plane_row);
-  const std::vector<ImageHandle> handles = findHandles(im, cloud, p.handle_height, p.handle_rim_height);
+  const std::vector<ImageHandle> handles = handlesOnRows(findHandles(im, cloud, p.handle_height, p.handle_rim_height), rows);
   const std::vector<bool> occupied = occupancy(im, handles, rows);
   const EdgeEvidence edges = edgeEvidence(im, occupied, handles);
   // Border and gap points are fitted apart: the sparse gaps would otherwise wait behind the many

@@ -39,8 +39,8 @@ TEST(LineSegments, TheBorderOfARectangleAndASparseGapGiveTwoPerpendicularFamilie
 }
 
 // A row of fronts facing -y whose gaps no sensor saw: only the handles (bars 3 cm proud, hiding
-// the plane behind them) tell where one front ends and the next begins.
-Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles) {
+// the plane behind them) tell where one front ends and the next begins. The row is `width` long.
+Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles, double width = 1.2) {
   Cloud cloud;
   const auto add = [&](double x, double y, double z) {
     Point q;
@@ -51,7 +51,7 @@ Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles) {
   const auto onHandle = [&](double x, double z) {
     return std::any_of(handles.begin(), handles.end(), [&](const auto& h) { return h.contains(Eigen::Vector2d(x, z)); });
   };
-  for (double x = 0.0025; x < 1.2; x += 0.005)
+  for (double x = 0.0025; x < width; x += 0.005)
     for (double z = 0.1025; z < 0.86; z += 0.005) add(x, 0.0, z), onHandle(x, z) ? add(x, -0.03, z) : void();
   for (auto it = cloud.begin(); it != cloud.end();)  // the bars hide the plane behind them
     it = it->y == 0.0f && onHandle(it->x, it->z) ? cloud.erase(it) : it + 1;
@@ -97,12 +97,18 @@ TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
   }
 }
 
-// A base-unit row facing -y as a range camera sees it from about 1.5 m: 8 mm of noise along the
-// view, 16 points a square centimetre. Knobs 4 cm across whose faces stand only 1.5 cm out (in
-// noise, only some of their cells reach that far on average), the counter top's edge 1.8 cm
+// How a range camera sees a base-unit row facing -y: the spacing of its points, and the knobs.
+struct CameraRow {
+  double spacing = 0.0025;       // metres: 16 points a square centimetre, seen from about 1.5 m
+  double knob_radius = 0.02;
+  double knob_height = 0.015;    // metres the knobs' faces stand out
+};
+
+// A base-unit row facing -y seen by a range camera: 8 mm of noise along the view, knobs (in
+// noise, only some of their cells reach their height on average), the counter top's edge 1.8 cm
 // proud above the fronts and the plinth 1.9 cm recessed below them, both within the band the
 // noise widens the plane to.
-Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs) {
+Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs, const CameraRow& row = {}) {
   Cloud cloud;
   Random random(7, 0);
   const auto add = [&](double x, double y, double z) {
@@ -112,21 +118,21 @@ Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs) {
     cloud.push_back(q);
   };
   const auto onKnob = [&](double x, double z) {
-    return std::any_of(knobs.begin(), knobs.end(), [&](const auto& k) { return (Eigen::Vector2d(x, z) - k).norm() < 0.02; });
+    return std::any_of(knobs.begin(), knobs.end(), [&](const auto& k) { return (Eigen::Vector2d(x, z) - k).norm() < row.knob_radius; });
   };
-  for (double x = 0.00125; x < 1.6; x += 0.0025)
-    for (double z = 0.06125; z < 0.90; z += 0.0025) {
-      const double y = z < 0.10 ? 0.019 : z > 0.87 ? -0.018 : onKnob(x, z) ? -0.015 : 0.0;
+  for (double x = row.spacing / 2; x < 1.6; x += row.spacing)
+    for (double z = 0.06 + row.spacing / 2; z < 0.90; z += row.spacing) {
+      const double y = z < 0.10 ? 0.019 : z > 0.87 ? -0.018 : onKnob(x, z) ? -row.knob_height : 0.0;
       add(x, y, z);
     }
   return cloud;
 }
 
-TEST(Fronts, KnobsInCameraNoiseAndTheCounterEdgeAboveDoNotMisplaceTheFronts) {
-  // Two doors (0-0.5, 0.5-1.0 m) with knobs 4 cm from their free edges, and a drawer over a door
-  // at 1.0-1.6 m, the drawer's knob in its middle, the door's near its free edge.
-  const Cloud cloud = noisyRowWithKnobs({{0.46, 0.74}, {0.96, 0.74}, {1.30, 0.81}, {1.04, 0.58}});
-  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
+// Two doors (0-0.5, 0.5-1.0 m) with knobs 4 cm from their free edges, and a drawer over a door
+// at 1.0-1.6 m, the drawer's knob in its middle, the door's near its free edge.
+const std::vector<Eigen::Vector2d> kRowKnobs = {{0.46, 0.74}, {0.96, 0.74}, {1.30, 0.81}, {1.04, 0.58}};
+
+void expectRowOfKnobbedFronts(const std::vector<DetectedFront>& fronts) {
   const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.5, 0.86}, {0.5, 0.1, 1.0, 0.86},
                                                        {1.0, 0.1, 1.6, 0.70}, {1.0, 0.70, 1.6, 0.86}};
   ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
@@ -135,6 +141,19 @@ TEST(Fronts, KnobsInCameraNoiseAndTheCounterEdgeAboveDoNotMisplaceTheFronts) {
     EXPECT_EQ(fronts[k].handle->kind, "knob") << k;
     EXPECT_EQ(fronts[k].cls, k < 3 ? "cabinet" : "drawer") << k;
   }
+}
+
+TEST(Fronts, KnobsInCameraNoiseAndTheCounterEdgeAboveDoNotMisplaceTheFronts) {
+  expectRowOfKnobbedFronts(frontsOfRow(noisyRowWithKnobs(kRowKnobs)));
+}
+
+TEST(Fronts, KnobsOnARowSeenSparselyShowInPooledCells) {
+  // The end of a row that only the edge of one view saw: two points a cell, each 8 mm off, and
+  // knobs 3 cm across standing 3 cm out. Few of their cells average a handle's height out
+  // beyond the noise; nine cells' points together do.
+  CameraRow sparse;
+  sparse.spacing = 0.007, sparse.knob_radius = 0.015, sparse.knob_height = 0.03;
+  expectRowOfKnobbedFronts(frontsOfRow(noisyRowWithKnobs(kRowKnobs, sparse)));
 }
 
 struct SimulatedModel {
@@ -188,6 +207,31 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
     }
   }
 }
+
+// A kitchen seen by the RGB-D camera at 448 x 336 rays from 8 views (as bench_map's sessions),
+// fused at its true poses. The row's ends are seen sparsely, by the edge of one view or two.
+class CameraKitchenFronts : public ::testing::TestWithParam<std::uint64_t> {};
+
+TEST_P(CameraKitchenFronts, AreFoundWhereTheRowIsSeenSparsely) {
+  test::ScratchDir dir;
+  sim::SimulationParams p;
+  p.sensor.columns = 448, p.sensor.rows = 336;
+  p.views = 8;
+  p.seed = p.kitchen.seed = GetParam();
+  sim::simulateSession(p, dir.path());
+  MergeParams merge;
+  merge.trust_poses = true;
+  const MergeResult merged = mergeSession(readSession(dir.path()), merge);
+  const EnvironmentModel m = modelEnvironment(merged.model.cloud, EnvironmentParams{});
+  const nlohmann::json truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const nlohmann::json scores = sim::evaluateMap(truth, environmentDocument(m, {}), "segments");
+  EXPECT_GE(scores["front_recall"].get<double>(), 0.9) << scores.dump();
+  EXPECT_GE(scores["front_precision"].get<double>(), 0.9) << scores.dump();
+  EXPECT_GE(scores["door_drawer_accuracy"].get<double>(), 0.95) << scores.dump();
+}
+
+// Seed 1: a drawer's knob at the height of the next door's bar; seed 5: knobs at the sparse end.
+INSTANTIATE_TEST_SUITE_P(Seeds, CameraKitchenFronts, ::testing::Values(1u, 5u));
 
 }  // namespace
 }  // namespace kitchenmap
