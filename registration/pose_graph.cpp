@@ -145,7 +145,8 @@ std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isomet
   for (const PoseGraphEdge& e : edges) {
     auto* cost = new ceres::AutoDiffCostFunction<EdgeResidual, 6, 4, 3, 4, 3>(
         new EdgeResidual(e.relative, e.information, params.metres_per_radian));
-    problem.AddResidualBlock(cost, nullptr, blocks[e.from].q, blocks[e.from].t, blocks[e.to].q, blocks[e.to].t);
+    ceres::LossFunction* loss = params.edge_loss_chi_square > 0 ? new ceres::CauchyLoss(std::sqrt(params.edge_loss_chi_square)) : nullptr;
+    problem.AddResidualBlock(cost, loss, blocks[e.from].q, blocks[e.from].t, blocks[e.to].q, blocks[e.to].t);
   }
   for (const PosePrior& p : priors) {
     auto* cost = new ceres::AutoDiffCostFunction<PriorResidual, 6, 4, 3>(new PriorResidual(p.pose, p.weight, params.metres_per_radian));
@@ -186,7 +187,13 @@ std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen:
   const double factor = std::max(1.0, chi_square / (6.0 * double(edges.size())));
   for (PoseGraphEdge& e : edges) e.information /= factor;
   if (weights) *weights = {factor, sigma};
-  return optimisePoseGraph(poses, edges, priors, params);
+  // Now that an edge's chi-square is about its 6 degrees of freedom on average, one that slid
+  // along the row (a registration across a small overlap, centimetres off where the others agree
+  // within millimetres) weighs less the farther it disagrees: half at the average, a tenth at ten
+  // times it.
+  PoseGraphParams robust = params;
+  robust.edge_loss_chi_square = 6;
+  return optimisePoseGraph(poses, edges, priors, robust);
 }
 
 }  // namespace kitchenmap

@@ -31,6 +31,9 @@ struct PoseGraphParams {
   double metres_per_radian = 1.0;  // weighs translation against rotation error (the scene's scale)
   int max_iterations = 50;
   double min_prior_sigma = 0.001;  // metres: optimiseWeighedPoseGraph never trusts a prior more
+  // > 0: each edge's cost s (its chi-square) enters as c log(1 + s / c) with c this (Cauchy), so
+  // that an edge far off the others weighs little; 0: as s.
+  double edge_loss_chi_square = 0;
 };
 
 // The poses (scan frame -> world) that best agree with the edges and the priors, from `initial`.
@@ -52,8 +55,9 @@ struct PoseGraphWeights {
 // known. First the priors' sigma is estimated from how far the priors' relative poses are from the
 // edges' along each edge's best-fixed direction of translation (the median over edges; at least
 // `min_prior_sigma`). After a solve with it, the edges' information is divided by their
-// chi-square per degree of freedom, and it is solved again. Good sensor poses are then kept along
-// the row, and poor ones corrected where the scans can tell. Without priors, or with fewer than 3
+// chi-square per degree of freedom, and it is solved again, the edges under a Cauchy loss at their
+// 6 degrees of freedom, so that a registration that slid along the row gives way to the rest.
+// Good sensor poses are then kept along the row, and poor ones corrected where the scans can tell. Without priors, or with fewer than 3
 // edges between poses with priors, this is optimisePoseGraph.
 std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,

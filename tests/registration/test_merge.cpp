@@ -108,6 +108,20 @@ TEST(PoseGraph, GoodSensorPosesAreKeptWhereTheRegistrationsErrAlongARow) {
   EXPECT_LE(weights.prior_sigma, 0.002);
 }
 
+TEST(PoseGraph, ARegistrationThatSlidAlongTheRowGivesWayToTheRest) {
+  // The edges err by up to 3 mm along the row, but one across a small overlap (scan 3 to 1) slid
+  // 6 cm, as registrations there do; good sensor poses. Weighed like the others, that edge drags
+  // the row 2.2 mm off; under the Cauchy loss 0.2 mm.
+  Random random(5, 0);
+  Row row = rowOfScans(0.003, random);
+  for (PoseGraphEdge& e : row.edges)
+    if (e.from == 3 && e.to == 1) e.relative = e.relative * pose(0, {0, 0, 1}, {0.06, 0, 0});
+  std::vector<PosePrior> priors;
+  for (std::size_t i = 0; i < row.truth.size(); ++i) priors.push_back({i, row.truth[i], 1 / (0.05 * 0.05)});
+  const auto solved = optimiseWeighedPoseGraph(row.truth, row.edges, priors, PoseGraphParams{});
+  EXPECT_LT(worstError(solved, row.truth), 0.001);
+}
+
 TEST(PoseGraph, PoorSensorPosesGiveWayToTheRegistrations) {
   Random random(4, 0);
   const Row row = rowOfScans(0.001, random);  // the registrations are as good as they claim
