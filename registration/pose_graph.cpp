@@ -184,15 +184,16 @@ std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen:
   const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params);
   double chi_square = 0;
   for (const PoseGraphEdge& e : edges) chi_square += edgeChiSquare(e, poses, params.metres_per_radian);
-  const double factor = std::max(1.0, chi_square / (6.0 * double(edges.size())));
+  constexpr double kEdgeFreedom = 6;  // degrees of freedom of an edge's chi-square
+  const double factor = std::max(1.0, chi_square / (kEdgeFreedom * double(edges.size())));
   for (PoseGraphEdge& e : edges) e.information /= factor;
   if (weights) *weights = {factor, sigma};
-  // Now that an edge's chi-square is about its 6 degrees of freedom on average, one that slid
+  // Now that an edge's chi-square is about its degrees of freedom on average, one that slid
   // along the row (a registration across a small overlap, centimetres off where the others agree
   // within millimetres) weighs less the farther it disagrees: half at the average, a tenth at ten
   // times it.
   PoseGraphParams robust = params;
-  robust.edge_loss_chi_square = 6;
+  robust.edge_loss_chi_square = kEdgeFreedom;
   return optimisePoseGraph(poses, edges, priors, robust);
 }
 

@@ -57,8 +57,9 @@ struct PoseGraphWeights {
 // `min_prior_sigma`). After a solve with it, the edges' information is divided by their
 // chi-square per degree of freedom, and it is solved again, the edges under a Cauchy loss at their
 // 6 degrees of freedom, so that a registration that slid along the row gives way to the rest.
-// Good sensor poses are then kept along the row, and poor ones corrected where the scans can tell. Without priors, or with fewer than 3
-// edges between poses with priors, this is optimisePoseGraph.
+// Good sensor poses are then kept along the row, and poor ones corrected where the scans can
+// tell. Without priors, or with fewer than 3 edges between poses with priors, this is
+// optimisePoseGraph.
 std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
                                                         const PoseGraphParams& params, PoseGraphWeights* weights = nullptr);
