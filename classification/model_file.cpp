@@ -28,8 +28,8 @@ ObjectModel readObjectModel(const std::string& path) {
   return m;
 }
 
-Ranking classifyPoints(const ObjectModel& model, const Cloud& points) {
-  const std::vector<double> p = model.classifier->probabilities(objectFeatures(points, model.features));
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points, std::optional<double> support_z) {
+  const std::vector<double> p = model.classifier->probabilities(objectFeatures(points, model.features, support_z));
   const std::vector<std::string>& classes = model.classifier->classes();
   Ranking r;
   for (std::size_t k = 0; k < p.size(); ++k) r.classes.push_back({classes[k], p[k]});

@@ -3,6 +3,7 @@
 // feature parameters, the feature scaling and the learnt classifier - plus how it was trained.
 // JSON, written atomically.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -28,7 +29,7 @@ void writeObjectModel(const std::string& path, const ObjectModel& model);
 // InputError naming the file when it is missing, not a model, or of another format version.
 ObjectModel readObjectModel(const std::string& path);
 
-// The classes for an object's points, most probable first.
-Ranking classifyPoints(const ObjectModel& model, const Cloud& points);
+// The classes for an object's points, most probable first; `support_z` as objectFeatures takes it.
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points, std::optional<double> support_z = std::nullopt);
 
 }  // namespace kitchenmap

@@ -204,7 +204,7 @@ Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed)
   return resampled.size() >= 10 ? resampled : points;
 }
 
-std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) {
+std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p, std::optional<double> support_z) {
   std::vector<double> out(p.size(), 0.0);
   if (points.size() < 10) return out;
   Cloud cloud = thinned(preprocessed(points, p), p.max_points);
@@ -229,7 +229,7 @@ std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& p) 
   double* size = second + p.curvature_bins + (p.color ? p.hue_bins : 0);
   const Footprint f = footprintOf(cloud);
   const Eigen::Vector2d footprint = footprintExtents(f);
-  size[0] = 10 * box.sizes().z();
+  size[0] = 10 * (box.max().z() - std::min(box.min().z(), support_z.value_or(box.min().z())));
   size[1] = 10 * footprint.x();
   size[2] = 10 * footprint.y();
   widthProfile(cloud, box, p.profile_slices, size + 3);

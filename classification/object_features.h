@@ -7,6 +7,7 @@
 // same preprocessing here: statistical outlier removal and RMLS resampling where enabled, then
 // normals turned away from the object's centroid.
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -47,6 +48,10 @@ FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& 
 Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed);
 
 // `points`: one object standing upright (z up), in metres; fewer than 10 points give zeros.
-std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& params);
+// `support_z`: the height of the surface it stands on, when known: its height is then measured
+// from there (a scan loses an object's foot in the surface's noise, a sample from a mesh does
+// not), else from its lowest point.
+std::vector<double> objectFeatures(const Cloud& points, const FeatureParams& params,
+                                   std::optional<double> support_z = std::nullopt);
 
 }  // namespace kitchenmap

@@ -102,7 +102,11 @@ void classifyObjects(MapResult& r, const MapParams& params) {
   if (params.object_model.empty()) return;
   const ObjectModel model = readObjectModel(params.object_model);
   for (const ObjectCandidate& o : r.environment.objects) {
-    r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o)));
+    // The object's height from the surface under it, where up is the model's z.
+    const Eigen::Vector4d& plane = r.environment.tables[o.surface].plane;  // n.p + d = 0
+    std::optional<double> support_z;
+    if (std::abs(plane.z()) > 0.9) support_z = -(plane.x() * o.centroid.x() + plane.y() * o.centroid.y() + plane[3]) / plane.z();
+    r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o), support_z));
   }
 }
 

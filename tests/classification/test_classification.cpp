@@ -56,6 +56,24 @@ TEST(ObjectFeatures, AreTheSameForTheObjectTurnedAndMoved) {
   EXPECT_LT(difference / total, 0.02);
 }
 
+TEST(ObjectFeatures, AnObjectsHeightCountsFromTheSurfaceItStandsOn) {
+  // A box whose lowest 2 cm the table's noise took, as in a scan: from its points alone it is
+  // 2 cm short; from the table under it, whole.
+  Random random(6, 0);
+  const sim::TriangleMesh box = sim::makeKitchenware("box", random);
+  const Cloud whole = sampleSurface(box, 0.004, 0.0, random);
+  double bottom = INFINITY, top = -INFINITY;
+  for (const Point& q : whole) bottom = std::min(bottom, double(q.z)), top = std::max(top, double(q.z));
+  Cloud footless;
+  for (const Point& q : whole)
+    if (q.z >= bottom + 0.02) footless.push_back(q);
+  const FeatureParams params;
+  const std::size_t height = params.histograms().back().second;  // the upright size follows the histograms
+  EXPECT_NEAR(objectFeatures(whole, params)[height], 10 * (top - bottom), 0.01);
+  EXPECT_NEAR(objectFeatures(footless, params)[height], 10 * (top - bottom - 0.02), 0.01);
+  EXPECT_NEAR(objectFeatures(footless, params, bottom)[height], 10 * (top - bottom), 0.01);
+}
+
 double l1(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t i = 0; i < a.size(); ++i) d += std::abs(a[i] - b[i]);
