@@ -88,7 +88,8 @@ std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& v
     w.plane = g.plane.head<3>().dot(centre) + g.plane[3] < 0 ? Eigen::Vector4d(-g.plane) : g.plane;
     const auto [bottom, top] = extentAlong(cloud, g.points, up, 0.02);  // a few stray points do not make a wall
     const bool tall = top - bottom >= params.min_height && g.to - g.from >= params.min_width;
-    if (!tall && !(top - bottom >= params.min_bounding_height && bounds(cloud, w.plane, params))) continue;
+    w.bounding = bounds(cloud, w.plane, params);
+    if (!tall && !(top - bottom >= params.min_bounding_height && w.bounding)) continue;
     std::sort(g.points.begin(), g.points.end());
     g.points.erase(std::unique(g.points.begin(), g.points.end()), g.points.end());
     w.points = std::move(g.points);
@@ -135,7 +136,10 @@ std::vector<char> pointsAtWalls(const Cloud& cloud, const std::vector<Wall>& wal
       const Eigen::Vector3d p = position(cloud, i);
       const double a = along.dot(p);
       const double d = w.plane.head<3>().dot(p) + w.plane[3];
-      if (d <= w.band && d >= -params.behind_depth && a >= w.from - w.band && a <= w.to + w.band) at[i] = 1;
+      // A room's wall goes on where the scans saw too little of it for a piece (its foot
+      // between objects on a counter); a partition ends where its pieces do.
+      const bool along_it = w.bounding || (a >= w.from - w.band && a <= w.to + w.band);
+      if (d <= w.band && d >= -params.behind_depth && along_it) at[i] = 1;
     }
     for (std::uint32_t i : w.points) at[i] = 1;
   }

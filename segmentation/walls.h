@@ -34,6 +34,7 @@ struct Wall {
   std::vector<std::uint32_t> points;  // model points on the wall's pieces and not on fronts, ascending
   double from = 0, to = 0;            // metres: its pieces' extent along up x normal
   double band = 0;                    // metres in front of it that are still it
+  bool bounding = false;              // it bounds the model, so it runs on along its plane beyond its pieces
 };
 
 std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& vertical,
@@ -44,7 +45,8 @@ std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& v
 void dropFrontsOnWalls(std::vector<DetectedFront>& fronts, std::vector<Wall>& walls, const Eigen::Vector3d& up,
                        const WallParams& params);
 
-// One flag per point: on a wall (within its band in front of it or `behind_depth` behind it) along its extent.
+// One flag per point: on a wall (within its band in front of it or `behind_depth` behind it) along
+// its extent, or anywhere along its plane when it bounds the model.
 std::vector<char> pointsAtWalls(const Cloud& cloud, const std::vector<Wall>& walls, const Eigen::Vector3d& up,
                                 const WallParams& params);
 

@@ -68,6 +68,17 @@ TEST(Walls, TheTallWallAndTheWallSeenOnlyAtItsFootBoundTheRoom) {
   }
 }
 
+TEST(Walls, ARoomsWallRunsOnWhereTooLittleOfItWasSeenForAPiece) {
+  // The back wall's foot seen apart from the rest, 6 cm high and 50 cm long: too small for a
+  // plane piece of its own, but still the wall.
+  RoomCorner room;
+  const std::size_t first = room.cloud.size();
+  addRectangle(room.cloud, {3.3, 3, 0}, {3.8, 3, 0.06}, -Eigen::Vector3d::UnitY());
+  const std::vector<Wall> walls = findWalls(room.cloud, findVerticalPieces(room.cloud, FrontParams{}), {}, Eigen::Vector3d::UnitZ(), {});
+  const std::vector<char> at = pointsAtWalls(room.cloud, walls, Eigen::Vector3d::UnitZ(), {});
+  for (std::size_t i = first; i < room.cloud.size(); ++i) EXPECT_TRUE(at[i]) << i;
+}
+
 TEST(Obstacles, WhatStandsOnTheFloorIsBoxedAlsoWhenItsLegsAreHidden) {
   const RoomCorner room;
   EnvironmentParams params;
