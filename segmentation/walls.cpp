@@ -88,8 +88,9 @@ std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& v
     w.plane = g.plane.head<3>().dot(centre) + g.plane[3] < 0 ? Eigen::Vector4d(-g.plane) : g.plane;
     const auto [bottom, top] = extentAlong(cloud, g.points, up, 0.02);  // a few stray points do not make a wall
     const bool tall = top - bottom >= params.min_height && g.to - g.from >= params.min_width;
-    w.bounding = bounds(cloud, w.plane, params);
-    if (!tall && !(top - bottom >= params.min_bounding_height && w.bounding)) continue;
+    if (!tall && top - bottom < params.min_bounding_height) continue;
+    w.bounding = bounds(cloud, w.plane, params);  // a pass over the whole model: only for groups high enough to be walls
+    if (!tall && !w.bounding) continue;
     std::sort(g.points.begin(), g.points.end());
     g.points.erase(std::unique(g.points.begin(), g.points.end()), g.points.end());
     w.points = std::move(g.points);
