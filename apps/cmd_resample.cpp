@@ -34,6 +34,8 @@ void addResampleCommand(CLI::App& app, Run& run) {
   sub->add_option("--max-hole-steps", p.max_hole_steps, "Widest hole to fill, in steps")->capture_default_str();
   sub->add_option("--hole-angle-gap", p.hole_angle_gap, "Largest angle gap (radians) around a filled point")->capture_default_str();
   sub->add_option("--inlier-distance", p.inlier_distance, "WRANSAC inlier band in metres (0: h / 2)")->capture_default_str();
+  sub->add_option("--band-cap", p.band_cap_in_typical,
+                  "WRANSAC band at most this many times the cloud's median band (0: no cap, for noise that varies widely)")->capture_default_str();
   sub->add_option("--weight-stddev", p.weight_stddev_multiplier, "k in h = mu + k sigma")->capture_default_str();
   sub->add_option("--min-density-share", p.min_density_share,
                   "Drop guesses with fewer neighbours than a surface of this share of the median density gives (0: off)")->capture_default_str();

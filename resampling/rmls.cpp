@@ -5,6 +5,7 @@
 #include <unordered_set>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "core/errors.h"
 #include "core/features.h"
@@ -169,10 +170,22 @@ class HeightPolynomial {
   std::vector<double> robust_, residuals_;
 };
 
-// A height polynomial over the local plane fitted to some of the neighbours, with their
-// weighted mean colour and input normal.
+// A local reference plane: its normal, two axes along it, and a point on it (all relative to the
+// guess, which lies at u0, v0 in the plane's coordinates).
+struct Frame {
+  Eigen::Vector3d n, e1, e2, origin;
+  Frame(const Eigen::Vector3d& normal, const Eigen::Vector3d& on_plane)
+      : n(normal), e1(normal.unitOrthogonal()), e2(normal.cross(e1)), origin(on_plane) {}
+  double u0() const { return -origin.dot(e1); }
+  double v0() const { return -origin.dot(e2); }
+};
+
+// A height polynomial over a local plane fitted to some of the neighbours: the guess moved onto
+// it (relative to the guess) with the polynomial's normal, and the neighbours' weighted mean
+// colour and input normal.
 struct SurfaceFit {
   HeightFit heights;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d rgb = Eigen::Vector3d::Zero(), input_normal = Eigen::Vector3d::Zero();
 };
 
@@ -192,52 +205,40 @@ class LocalSurface {
   LocalSurface(const Cloud& unit, const KnnIndex& index, const std::vector<float>& relative_density, const Settings& s)
       : unit_(unit), index_(index), relative_density_(relative_density), s_(s) {}
 
+  // The WRANSAC band of the guess's neighbourhood (0 where it has no plane), for the cloud's
+  // typical band.
+  double bandAt(const Eigen::Vector3d& guess, double radius, Random& random) {
+    const WeightedPlaneFit plane = localPlane(guess, radius, random);
+    return plane.ok ? plane.band : 0.0;
+  }
+
   Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
     Projection out;
-    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
-    // Fewer neighbours than a surface of min_density_share of the typical density would give: a
-    // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
-    // (and hole filling would grow on).
-    if (idx_.size() < 3 || double(idx_.size()) < s_.min_neighbours_per_area * radius * radius) return out;
-    offsets_.resize(idx_.size());
-    gaussian_.resize(idx_.size());
-    weights_.resize(idx_.size());
-    // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
-    // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
-    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(*std::min_element(sq_.begin(), sq_.end()));
-    for (std::size_t j = 0; j < idx_.size(); ++j) {
-      offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
-      gaussian_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
-      // Points of clumps denser than the cloud usually is (small outlier clusters, overlapping
-      // scans) weigh as the same area of surface would.
-      weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * gaussian_[j];
-    }
-    const WeightedPlaneFit plane = fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+    const WeightedPlaneFit plane = localPlane(guess, radius, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
-    n_ = plane.normal, e1_ = n_.unitOrthogonal(), e2_ = n_.cross(e1_), origin_ = plane.centroid;
-    const double u0 = -origin_.dot(e1_), v0 = -origin_.dot(e2_);
     near_.clear();
     for (std::size_t j = 0; j < idx_.size(); ++j)
-      if (std::abs(n_.dot(offsets_[j] - origin_)) < kPlainBands * plane.band) near_.push_back(static_cast<std::uint32_t>(j));
-    // Plain MLS (the near neighbours, Gaussian weights) is the most efficient fit on clean data.
-    // It is kept where nearly all weight lies inside the noise band, as Gaussian noise alone
-    // leaves it, or where the robust fit (the WRANSAC inliers, clumps weighed down, Tukey
-    // reweighting) agrees with it within its noise: outliers that matter pull it farther.
+      if (std::abs(plane.normal.dot(offsets_[j] - plane.centroid)) < kPlainBands * plane.band) near_.push_back(static_cast<std::uint32_t>(j));
+    // Plain MLS (the near neighbours, Gaussian weights, over their own PCA plane as standard MLS
+    // takes it) is the most efficient fit on clean data. It is kept where nearly all weight lies
+    // inside the noise band, as Gaussian noise alone leaves it, or where the robust fit (the
+    // WRANSAC inliers over their plane, clumps weighed down, Tukey reweighting) agrees with it
+    // within its noise: outliers that matter pull it farther.
     const bool clean = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
-    SurfaceFit fit = fitOver(near_, gaussian_, 0, !clean, radius, u0, v0);
+    const Frame wransac(plane.normal, plane.centroid);
+    SurfaceFit fit = fitOver(pcaFrameOf(near_, wransac), near_, gaussian_, 0, !clean, radius);
     if (!clean) {
-      SurfaceFit robust = fitOver(plane.inliers, weights_, s_.robust_iterations, false, radius, u0, v0);
-      if (!(std::abs(fit.heights.height - robust.heights.height) <= s_.consistency * fit.heights.error)) fit = robust;
+      SurfaceFit robust = fitOver(wransac, plane.inliers, weights_, s_.robust_iterations, false, radius);
+      if (!(std::abs(plane.normal.dot(fit.point - robust.point)) <= s_.consistency * fit.heights.error)) fit = robust;
     }
-    const HeightFit& f = fit.heights;
-    out.point = guess + origin_ + u0 * e1_ + v0 * e2_ + f.height * n_;
-    out.normal = (n_ - f.du * e1_ - f.dv * e2_).normalized();
+    out.point = guess + fit.point;
+    out.normal = fit.normal;
     const Eigen::Vector3d toward = s_.normals && fit.input_normal.norm() > 0 ? fit.input_normal : s_.viewpoint - out.point;
     if (out.normal.dot(toward) < 0) out.normal = -out.normal;
     out.curvature = plane.curvature;
     out.rgb = fit.rgb;
     // A guess that the surface is far from (an isolated outlier's cell) is not moved onto it but dropped.
-    out.ok = f.ok && out.point.allFinite() && out.normal.allFinite() && (out.point - guess).norm() <= s_.max_move;
+    out.ok = fit.heights.ok && out.point.allFinite() && out.normal.allFinite() && (out.point - guess).norm() <= s_.max_move;
     return out;
   }
 
@@ -260,18 +261,57 @@ class LocalSurface {
   }
 
  private:
-  // The height polynomial over the local plane (frame n_, e1_, e2_ at origin_) fitted to the
-  // neighbours `members` with weights w (and its standard error `with_error`), and their
+  // The guess's neighbours within `radius` (idx_, offsets_, their Gaussian and clump weights) and
+  // their WRANSAC plane; not ok where there are too few neighbours.
+  WeightedPlaneFit localPlane(const Eigen::Vector3d& guess, double radius, Random& random) {
+    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
+    // Fewer neighbours than a surface of min_density_share of the typical density would give: a
+    // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
+    // (and hole filling would grow on).
+    if (idx_.size() < 3 || double(idx_.size()) < s_.min_neighbours_per_area * radius * radius) return {};
+    offsets_.resize(idx_.size());
+    gaussian_.resize(idx_.size());
+    weights_.resize(idx_.size());
+    // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
+    // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
+    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(*std::min_element(sq_.begin(), sq_.end()));
+    for (std::size_t j = 0; j < idx_.size(); ++j) {
+      offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
+      gaussian_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+      // Points of clumps denser than the cloud usually is (small outlier clusters, overlapping
+      // scans) weigh as the same area of surface would.
+      weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * gaussian_[j];
+    }
+    return fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+  }
+
+  // The plane through the mean of the neighbours `members` along their least spread (PCA), its
+  // normal on the side of `wransac`'s; `wransac` itself where they are too few.
+  Frame pcaFrameOf(const std::vector<std::uint32_t>& members, const Frame& wransac) const {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::uint32_t j : members) mean += offsets_[j];
+    mean /= double(std::max<std::size_t>(1, members.size()));
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::uint32_t j : members) cov.noalias() += (offsets_[j] - mean) * (offsets_[j] - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(cov);
+    const Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
+    if (members.size() < 3 || !normal.allFinite()) return wransac;
+    return Frame(normal.dot(wransac.n) < 0 ? -normal : normal, mean);
+  }
+
+  // The height polynomial over the plane `frame` fitted to the neighbours `members` with
+  // weights w (and its standard error `with_error`), the guess moved onto it, and the members'
   // weighted mean colour and input normal.
-  SurfaceFit fitOver(const std::vector<std::uint32_t>& members, const std::vector<double>& w, int robust_iterations,
-                     bool with_error, double radius, double u0, double v0) {
+  SurfaceFit fitOver(const Frame& frame, const std::vector<std::uint32_t>& members, const std::vector<double>& w,
+                     int robust_iterations, bool with_error, double radius) {
     uvw_.clear();
     member_weights_.clear();
     SurfaceFit fit;
     double weight_sum = 0;
     for (std::uint32_t j : members) {
-      const Eigen::Vector3d d = offsets_[j] - origin_;
-      uvw_.emplace_back(d.dot(e1_), d.dot(e2_), d.dot(n_));
+      const Eigen::Vector3d d = offsets_[j] - frame.origin;
+      uvw_.emplace_back(d.dot(frame.e1), d.dot(frame.e2), d.dot(frame.n));
       member_weights_.push_back(w[j]);
       const Point& p = unit_[idx_[j]];
       fit.rgb += w[j] * Eigen::Vector3d(p.r, p.g, p.b);
@@ -279,7 +319,11 @@ class LocalSurface {
       weight_sum += w[j];
     }
     if (weight_sum > 0) fit.rgb /= weight_sum;
-    fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff).fit(uvw_, member_weights_, robust_iterations, u0, v0, with_error);
+    const double u0 = frame.u0(), v0 = frame.v0();
+    const HeightFit& f = fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff)
+                                           .fit(uvw_, member_weights_, robust_iterations, u0, v0, with_error);
+    fit.point = frame.origin + u0 * frame.e1 + v0 * frame.e2 + f.height * frame.n;
+    fit.normal = (frame.n - f.du * frame.e1 - f.dv * frame.e2).normalized();
     return fit;
   }
 
@@ -299,7 +343,6 @@ class LocalSurface {
   std::vector<Eigen::Vector3d> offsets_, uvw_;
   std::vector<double> gaussian_, weights_, member_weights_;
   std::vector<std::uint32_t> near_;
-  Eigen::Vector3d n_, e1_, e2_, origin_;  // the local plane: normal, axes, and a point on it
 };
 
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
@@ -370,6 +413,9 @@ struct Candidate {
 };
 
 class Resampler {
+  static constexpr std::size_t kMaxBandSamples = 1000;
+  static constexpr std::uint64_t kBandStream = std::uint64_t(1) << 50;  // random streams apart from the projections'
+
  public:
   Resampler(const Cloud& unit, const KnnIndex& index, const std::vector<float>& relative_density, const Settings& s,
             const RmlsParams& p)
@@ -391,6 +437,27 @@ class Resampler {
       }
     }
     return out;
+  }
+
+  // The median WRANSAC band over an even sample of the grid guesses: a sixteenth of them, at
+  // least 64 and at most kMaxBandSamples (a median that close needs no more, and on a small
+  // cloud a full pass would cost as much as the projection).
+  double typicalBand(const std::vector<Eigen::Vector3d>& centroids) {
+    const std::size_t samples = std::clamp(centroids.size() / 16, std::min<std::size_t>(centroids.size(), 64), kMaxBandSamples);
+    const std::size_t stride = std::max<std::size_t>(1, centroids.size() / std::max<std::size_t>(1, samples));
+    const std::int64_t n = static_cast<std::int64_t>((centroids.size() + stride - 1) / stride);
+    std::vector<double> bands(static_cast<std::size_t>(n), 0.0);
+#pragma omp parallel num_threads(threadCount(p_.threads))
+    {
+      LocalSurface surface(unit_, index_, relative_density_, s_);
+#pragma omp for schedule(dynamic, 16)
+      for (std::int64_t i = 0; i < n; ++i) {
+        Random random(p_.seed, kBandStream + static_cast<std::uint64_t>(i));
+        bands[i] = surface.bandAt(centroids[i * stride], s_.radius, random);
+      }
+    }
+    bands.erase(std::remove(bands.begin(), bands.end(), 0.0), bands.end());
+    return bands.empty() ? 0.0 : median(std::move(bands));
   }
 
   // Rounds of hole filling from the occupied cells inwards; returns the accepted projections.
@@ -489,6 +556,15 @@ std::vector<float> relativeDensities(const KnnIndex& index, double radius, int t
   return count;
 }
 
+// Caps the WRANSAC band at `cap` times the cloud's typical band: a cluster of outliers a few
+// noise sigmas off the surface widens its neighbourhood's band until it holds the cluster, which
+// then passes for noise, while the cloud's noise widens the band everywhere.
+void capBand(double typical_band, double cap, Settings& s) {
+  if (!(typical_band > 0)) return;
+  s.ransac.band_max = std::min(s.ransac.band_max, cap * typical_band / s.inlier_distance);
+  s.ransac.band_min = std::min(s.ransac.band_min, s.ransac.band_max);
+}
+
 void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
   Point p;
   p.getVector3fMap() = norm.toWorld(pr.point).cast<float>();
@@ -532,9 +608,11 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   const std::vector<float> relative_density = relativeDensities(index, density_radius, params.threads, typical_count);
   // A surface of typical density puts about typical_count (r / density_radius)^2 points within r.
   if (typical_count > 0) s.min_neighbours_per_area = params.min_density_share * typical_count / (density_radius * density_radius);
-  Resampler resampler(unit, index, relative_density, s, params);
   std::vector<Eigen::Vector3d> centroids;
   const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
+  if (params.band_cap_in_typical > 0)
+    capBand(Resampler(unit, index, relative_density, s, params).typicalBand(centroids), params.band_cap_in_typical, s);
+  Resampler resampler(unit, index, relative_density, s, params);
   const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
 

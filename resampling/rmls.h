@@ -17,15 +17,18 @@
 //    exp(-d^2 / b^2) with b the radius: as wide as PCL's MLS at the same radius, so that
 //    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.
 // 4. Its local reference plane comes from weighted RANSAC, with an inlier band that adapts to
-//    the noise; the inliers form the reduced neighbourhood, whose weighted covariance gives plane
-//    and curvature. Points of clumps denser than the cloud usually is weigh less.
+//    the noise, up to the cloud's typical band (the median over a sample of guesses: outlier
+//    clusters a few sigmas off widen a band locally until it holds them, noise does so
+//    everywhere); the inliers form the reduced neighbourhood, whose weighted covariance gives
+//    plane and curvature. Points of clumps denser than the cloud usually is weigh less.
 // 5. A weighted polynomial of the heights over that plane is fitted to the inliers, reweighted
 //    with Tukey's biweight, and the guess is projected onto it; the normal comes from the
 //    polynomial's gradient, the colour is the fitted points' weighted mean. Robustness only
-//    costs efficiency on clean data, so plain MLS (every neighbour but gross outliers, no
-//    clump or Tukey weights) is used where almost no weight falls outside the band, or where
-//    the robust fit's height agrees with it within the noise (`consistency_in_errors` of its
-//    standard errors): outliers that matter pull it farther. Guesses with too little support,
+//    costs efficiency on clean data, so plain MLS (every neighbour but gross outliers, over
+//    their own PCA plane, no clump or Tukey weights) is used where almost no weight falls
+//    outside the band, or where the robust fit's height agrees with it within the noise
+//    (`consistency_in_errors` of its standard errors): outliers that matter pull it farther.
+//    Guesses with too little support,
 //    too few neighbours for the cloud's density (a few sparse outliers together), or too far
 //    from their surface (isolated outliers), are dropped.
 #include <cstddef>
@@ -52,7 +55,9 @@ struct RmlsParams {
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
   double min_density_share = 0.1;   // fewer neighbours than a surface this share of the cloud's median density
                                     // would give: the guess is dropped (clumps of sparse outliers; 0: off)
-  double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed)
+  double band_sigmas = 2.5;         // WRANSAC band adapts to 2.5 robust sigmas of the noise (0: fixed) ...
+  double band_cap_in_typical = 1.0;  // ... up to this many times the median band of a sample of guesses
+                                     // (outlier clusters widen a band locally, the cloud's noise everywhere; 0: no cap)
   int robust_iterations = 2;        // Tukey reweightings of the robust polynomial fit (0: plain weighted LSQ of the inliers)
   double tukey_cutoff_sigmas = 2.5;  // Tukey's biweight gives no weight to residuals beyond this many robust sigmas
   double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS at once

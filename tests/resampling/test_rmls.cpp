@@ -64,6 +64,24 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
   EXPECT_LT(robust.rms, 1.01 * plain.rms);
 }
 
+// Where a few outlier clusters 4 mm off the surface fall into one neighbourhood on the same side
+// (30% of the points are in clusters, so some do), the band adapted to their spread until it held
+// them, they passed for noise, and the plain fit was pulled 2-3 mm towards them. The band is
+// capped at the cloud's typical band, which the clusters elsewhere leave at the noise's.
+TEST(Rmls, OutlierClustersPilingUpDoNotWidenTheBand) {
+  const auto plane = makePlanePatch(0.15);
+  SurfaceSampling s;
+  s.clustered_outliers = 0.30;
+  const SampledSurface input = sampleSurface(*plane, s);
+  RmlsParams p;
+  p.step = 0.005;
+  const SurfaceError capped = measureAgainst(*plane, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  p.band_cap_in_typical = 0;
+  const SurfaceError uncapped = measureAgainst(*plane, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  EXPECT_LT(capped.rms, 0.8 * uncapped.rms);
+  EXPECT_LT(capped.rms, 0.00045);
+}
+
 // Every point that hole filling added (the output's last ones) lies on the surface, within
 // `tolerance` metres: nothing was grown off it.
 void expectFilledPointsOn(const AnalyticSurface& surface, const RmlsResult& r, double tolerance = 0.003) {
