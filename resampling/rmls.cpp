@@ -54,7 +54,8 @@ struct Settings {  // the parameters in normalised units
   double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
   std::size_t min_support;
   int robust_iterations;
-  double tukey_cutoff, clean_outside_share, consistency;
+  double tukey_cutoff, clean_outside_share, clean_residual_share, consistency;
+  double typical_band = 0;  // the median WRANSAC band over a sample of guesses (0: unknown)
   int order;
   double hole_angle_gap;
   WeightedRansacParams ransac;
@@ -75,6 +76,7 @@ struct HeightFit {
   bool ok = false;
   double height = 0, du = 0, dv = 0;
   double error = 0;  // standard error of `height`, when asked for
+  double share_beyond = 1;  // share of the weight with residuals beyond the limit asked for (1: not asked)
 };
 
 // Weighted least squares of w over the polynomial basis of (u, v), made robust by iteratively
@@ -86,8 +88,10 @@ class HeightPolynomial {
   HeightPolynomial(int order, double scale, double cutoff_in_sigmas)
       : terms_(order == 2 ? 6 : order == 1 ? 3 : 1), scale_(scale), cutoff_(cutoff_in_sigmas) {}
 
+  // With `with_error`, also the standard error of the height and the share of the weight whose
+  // residuals exceed `beyond` (when positive).
   HeightFit fit(const std::vector<Eigen::Vector3d>& uvw, const std::vector<double>& w, int robust_iterations, double u0,
-                double v0, bool with_error) {
+                double v0, bool with_error, double beyond) {
     robust_.assign(w.begin(), w.end());
     Eigen::VectorXd c = solve(uvw, robust_);
     for (int it = 0; it < robust_iterations && c.allFinite(); ++it) {
@@ -102,7 +106,10 @@ class HeightPolynomial {
     }
     if (!c.allFinite()) return {};
     HeightFit f = evaluate(c, u0, v0);
-    if (with_error) f.error = residualScale(uvw, c) * spreadAt(uvw, u0, v0);
+    if (with_error) {
+      f.error = residualScale(uvw, c) * spreadAt(uvw, u0, v0);
+      if (beyond > 0) f.share_beyond = shareBeyond(beyond);
+    }
     f.ok = std::isfinite(f.error);
     return f;
   }
@@ -127,6 +134,16 @@ class HeightPolynomial {
       atb.noalias() += w[j] * uvw[j].z() * row_;
     }
     return ata_.topLeftCorner(terms_, terms_).ldlt().solve(atb.head(terms_));
+  }
+
+  // The share of the last solve's weight whose residuals (as residualScale left them) exceed `limit`.
+  double shareBeyond(double limit) const {
+    double beyond = 0, total = 0;
+    for (std::size_t j = 0; j < residuals_.size(); ++j) {
+      total += robust_[j];
+      if (residuals_[j] > limit) beyond += robust_[j];
+    }
+    return total > 0 ? beyond / total : 1.0;
   }
 
   // 1.4826 x the median absolute residual of coefficients c; the residuals stay in residuals_.
@@ -224,9 +241,13 @@ class LocalSurface {
     // inside the noise band, as Gaussian noise alone leaves it, or where the robust fit (the
     // WRANSAC inliers over their plane, clumps weighed down, Tukey reweighting) agrees with it
     // within its noise: outliers that matter pull it farther.
-    const bool clean = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
+    const bool clean_in_band = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
     const Frame wransac(plane.normal, plane.centroid);
-    SurfaceFit fit = fitOver(pcaFrameOf(near_, wransac), near_, gaussian_, 0, !clean, radius);
+    SurfaceFit fit = fitOver(pcaFrameOf(near_, wransac), near_, gaussian_, 0, !clean_in_band, radius);
+    // The band of a neighbourhood cut off on one side (at a border) can come out well below the
+    // noise, leaving much weight outside: it is clean all the same where plain MLS leaves almost
+    // none of it beyond the cloud's typical band.
+    const bool clean = clean_in_band || fit.heights.share_beyond < s_.clean_residual_share;
     if (!clean) {
       SurfaceFit robust = fitOver(wransac, plane.inliers, weights_, s_.robust_iterations, false, radius);
       if (!(std::abs(plane.normal.dot(fit.point - robust.point)) <= s_.consistency * fit.heights.error)) fit = robust;
@@ -321,7 +342,7 @@ class LocalSurface {
     if (weight_sum > 0) fit.rgb /= weight_sum;
     const double u0 = frame.u0(), v0 = frame.v0();
     const HeightFit& f = fit.heights = HeightPolynomial(orderFor(members.size()), radius, s_.tukey_cutoff)
-                                           .fit(uvw_, member_weights_, robust_iterations, u0, v0, with_error);
+                                           .fit(uvw_, member_weights_, robust_iterations, u0, v0, with_error, s_.typical_band);
     fit.point = frame.origin + u0 * frame.e1 + v0 * frame.e2 + f.height * frame.n;
     fit.normal = (frame.n - f.du * frame.e1 - f.dv * frame.e2).normalized();
     return fit;
@@ -369,6 +390,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   s.robust_iterations = std::max(0, p.robust_iterations);
   s.tukey_cutoff = p.tukey_cutoff_sigmas;
   s.clean_outside_share = p.clean_outside_share;
+  s.clean_residual_share = p.clean_residual_share;
   s.consistency = p.consistency_in_errors;
   s.max_move = p.max_move_steps * s.step;
   s.inlier_distance = p.inlier_distance > 0 ? p.inlier_distance / norm.scale : 0.5 * s.h;
@@ -559,9 +581,9 @@ std::vector<float> relativeDensities(const KnnIndex& index, double radius, int t
 // Caps the WRANSAC band at `cap` times the cloud's typical band: a cluster of outliers a few
 // noise sigmas off the surface widens its neighbourhood's band until it holds the cluster, which
 // then passes for noise, while the cloud's noise widens the band everywhere.
-void capBand(double typical_band, double cap, Settings& s) {
-  if (!(typical_band > 0)) return;
-  s.ransac.band_max = std::min(s.ransac.band_max, cap * typical_band / s.inlier_distance);
+void capBand(double cap, Settings& s) {
+  if (!(s.typical_band > 0)) return;
+  s.ransac.band_max = std::min(s.ransac.band_max, cap * s.typical_band / s.inlier_distance);
   s.ransac.band_min = std::min(s.ransac.band_min, s.ransac.band_max);
 }
 
@@ -610,8 +632,8 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   if (typical_count > 0) s.min_neighbours_per_area = params.min_density_share * typical_count / (density_radius * density_radius);
   std::vector<Eigen::Vector3d> centroids;
   const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
-  if (params.band_cap_in_typical > 0)
-    capBand(Resampler(unit, index, relative_density, s, params).typicalBand(centroids), params.band_cap_in_typical, s);
+  s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(centroids);
+  if (params.band_cap_in_typical > 0) capBand(params.band_cap_in_typical, s);
   Resampler resampler(unit, index, relative_density, s, params);
   const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};

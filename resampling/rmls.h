@@ -26,11 +26,11 @@
 //    polynomial's gradient, the colour is the fitted points' weighted mean. Robustness only
 //    costs efficiency on clean data, so plain MLS (every neighbour but gross outliers, over
 //    their own PCA plane, no clump or Tukey weights) is used where almost no weight falls
-//    outside the band, or where the robust fit's height agrees with it within the noise
-//    (`consistency_in_errors` of its standard errors): outliers that matter pull it farther.
-//    Guesses with too little support,
-//    too few neighbours for the cloud's density (a few sparse outliers together), or too far
-//    from their surface (isolated outliers), are dropped.
+//    outside the band or beyond the typical band from the plain fit (a border's half-disc can
+//    get a band well below the noise), or where the robust fit's height agrees with it within
+//    the noise (`consistency_in_errors` of its standard errors): outliers that matter pull it
+//    farther. Guesses with too little support, too few neighbours for the cloud's density (a few
+//    sparse outliers together), or too far from their surface (isolated outliers), are dropped.
 #include <cstddef>
 #include <cstdint>
 
@@ -60,7 +60,8 @@ struct RmlsParams {
                                      // (outlier clusters widen a band locally, the cloud's noise everywhere; 0: no cap)
   int robust_iterations = 2;        // Tukey reweightings of the robust polynomial fit (0: plain weighted LSQ of the inliers)
   double tukey_cutoff_sigmas = 2.5;  // Tukey's biweight gives no weight to residuals beyond this many robust sigmas
-  double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS at once
+  double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS at once ...
+  double clean_residual_share = 0.03;  // ... as also where plain MLS leaves less than this beyond the typical band
   double consistency_in_errors = 1.5;  // else plain MLS still, if the robust fit's height is within this many of its standard errors
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;

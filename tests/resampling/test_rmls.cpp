@@ -49,19 +49,34 @@ INSTANTIATE_TEST_SUITE_P(Noise, RmlsOnAPlane,
                                            Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0020}),
                          [](const auto& info) { return std::string(info.param.name); });
 
+// `surface` sampled at 2 mm with Gaussian noise `noise` and a share `clustered` of clustered outliers.
+SampledSurface sampled(const AnalyticSurface& surface, double noise, double clustered = 0) {
+  SurfaceSampling s;
+  s.noise_stddev = noise;
+  s.clustered_outliers = clustered;
+  return sampleSurface(surface, s);
+}
+
+// The RMS distance to `surface` of what RMLS makes of `input` with `p`.
+double rmsAfterRmls(const AnalyticSurface& surface, const SampledSurface& input, const RmlsParams& p) {
+  return measureAgainst(surface, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0).rms;
+}
+
+RmlsParams atStep5mm() {
+  RmlsParams p;
+  p.step = 0.005;
+  return p;
+}
+
 // Robustness must not cost accuracy on clean data: against plain MLS (every neighbourhood taken
 // as clean) on a closed surface with Gaussian noise only, the RMS may rise by at most 1%.
 TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
   const auto sphere = makeSphere(0.08);
-  SurfaceSampling s;
-  s.noise_stddev = 0.002;
-  const SampledSurface input = sampleSurface(*sphere, s);
-  RmlsParams p;
-  p.step = 0.005;
-  const SurfaceError robust = measureAgainst(*sphere, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  const SampledSurface input = sampled(*sphere, 0.002);
+  RmlsParams p = atStep5mm();
+  const double robust = rmsAfterRmls(*sphere, input, p);
   p.clean_outside_share = 1.0;
-  const SurfaceError plain = measureAgainst(*sphere, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
-  EXPECT_LT(robust.rms, 1.01 * plain.rms);
+  EXPECT_LT(robust, 1.01 * rmsAfterRmls(*sphere, input, p));
 }
 
 // Where a few outlier clusters 4 mm off the surface fall into one neighbourhood on the same side
@@ -70,16 +85,25 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
 // capped at the cloud's typical band, which the clusters elsewhere leave at the noise's.
 TEST(Rmls, OutlierClustersPilingUpDoNotWidenTheBand) {
   const auto plane = makePlanePatch(0.15);
-  SurfaceSampling s;
-  s.clustered_outliers = 0.30;
-  const SampledSurface input = sampleSurface(*plane, s);
-  RmlsParams p;
-  p.step = 0.005;
-  const SurfaceError capped = measureAgainst(*plane, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
+  const SampledSurface input = sampled(*plane, 0.001, 0.30);
+  RmlsParams p = atStep5mm();
+  const double capped = rmsAfterRmls(*plane, input, p);
   p.band_cap_in_typical = 0;
-  const SurfaceError uncapped = measureAgainst(*plane, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0);
-  EXPECT_LT(capped.rms, 0.8 * uncapped.rms);
-  EXPECT_LT(capped.rms, 0.00045);
+  EXPECT_LT(capped, 0.8 * rmsAfterRmls(*plane, input, p));
+  EXPECT_LT(capped, 0.00045);
+}
+
+// At a patch's border the WRANSAC band of the half-disc of neighbours can come out well below the
+// noise, and such a neighbourhood was handed to the robust fit, which is no good there. It stays
+// plain MLS where plain MLS leaves almost no weight beyond the cloud's typical band.
+TEST(Rmls, KeepsPlainMlsAtTheBorderOfACleanPatch) {
+  const auto plane = makePlanePatch(0.15);
+  const SampledSurface input = sampled(*plane, 0.002);
+  RmlsParams p = atStep5mm();
+  const double ours = rmsAfterRmls(*plane, input, p);
+  p.clean_outside_share = 1.0;
+  // With the band's test alone: 1.3% above plain MLS.
+  EXPECT_LT(ours, 1.005 * rmsAfterRmls(*plane, input, p));
 }
 
 // Every point that hole filling added (the output's last ones) lies on the surface, within
