@@ -62,7 +62,7 @@ struct RmlsParams {
   double tukey_cutoff_sigmas = 2.5;  // Tukey's biweight gives no weight to residuals beyond this many robust sigmas
   double clean_outside_share = 0.06;  // less weight than this outside the WRANSAC band: fit as plain MLS at once ...
   double clean_residual_share = 0.03;  // ... as also where plain MLS leaves less than this beyond the typical band
-  double consistency_in_errors = 1.5;  // else plain MLS still, if the robust fit's height is within this many of its standard errors
+  double consistency_in_errors = 1.0;  // else plain MLS still, if the robust fit's height is within this many of its standard errors
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
