@@ -309,15 +309,16 @@ class LocalSurface {
   // The plane through the mean of the neighbours `members` along their least spread (PCA), its
   // normal on the side of `wransac`'s; `wransac` itself where they are too few.
   Frame pcaFrameOf(const std::vector<std::uint32_t>& members, const Frame& wransac) const {
+    if (members.size() < 3) return wransac;
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (std::uint32_t j : members) mean += offsets_[j];
-    mean /= double(std::max<std::size_t>(1, members.size()));
+    mean /= double(members.size());
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (std::uint32_t j : members) cov.noalias() += (offsets_[j] - mean) * (offsets_[j] - mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
     solver.computeDirect(cov);
     const Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
-    if (members.size() < 3 || !normal.allFinite()) return wransac;
+    if (!normal.allFinite()) return wransac;
     return Frame(normal.dot(wransac.n) < 0 ? -normal : normal, mean);
   }
 
@@ -632,7 +633,8 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   if (typical_count > 0) s.min_neighbours_per_area = params.min_density_share * typical_count / (density_radius * density_radius);
   std::vector<Eigen::Vector3d> centroids;
   const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
-  s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(centroids);
+  if (params.band_cap_in_typical > 0 || params.clean_residual_share > 0)
+    s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(centroids);
   if (params.band_cap_in_typical > 0) capBand(params.band_cap_in_typical, s);
   Resampler resampler(unit, index, relative_density, s, params);
   const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
