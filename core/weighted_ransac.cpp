@@ -39,26 +39,11 @@ void collectInliers(const Eigen::Vector3d* points, const double* weights, std::s
 
 // Weighted PCA of the inliers; false when they do not span a plane.
 bool refineByPca(const Eigen::Vector3d* points, const double* weights, WeightedPlaneFit& fit) {
-  double total = 0;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : fit.inliers) {
-    total += weights[i];
-    centroid += weights[i] * points[i];
-  }
-  if (fit.inliers.size() < 3 || !(total > 0)) return false;
-  centroid /= total;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : fit.inliers) {
-    const Eigen::Vector3d d = points[i] - centroid;
-    cov.noalias() += weights[i] * d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(cov / total);
-  const Eigen::Vector3d eig = solver.eigenvalues();
-  if (!(eig[1] > 1e-12 * std::max(1e-300, eig[2]))) return false;
-  fit.normal = solver.eigenvectors().col(0).normalized();
-  fit.centroid = centroid;
-  fit.curvature = eig.sum() > 0 ? std::max(0.0, eig[0]) / eig.sum() : 0;
+  const PcaPlane plane = planeByPca(points, weights, fit.inliers);
+  if (!plane.ok) return false;
+  fit.normal = plane.normal;
+  fit.centroid = plane.centroid;
+  fit.curvature = plane.curvature;
   return true;
 }
 
@@ -136,6 +121,33 @@ std::vector<std::uint32_t> inliersOf(const Eigen::Vector3d* points, std::size_t 
 }
 
 }  // namespace
+
+PcaPlane planeByPca(const Eigen::Vector3d* points, const double* weights, const std::vector<std::uint32_t>& members) {
+  PcaPlane plane;
+  const auto weight = [weights](std::uint32_t i) { return weights ? weights[i] : 1.0; };
+  double total = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : members) {
+    total += weight(i);
+    centroid += weight(i) * points[i];
+  }
+  if (members.size() < 3 || !(total > 0)) return plane;
+  centroid /= total;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::uint32_t i : members) {
+    const Eigen::Vector3d d = points[i] - centroid;
+    cov.noalias() += weight(i) * d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(cov / total);
+  const Eigen::Vector3d eig = solver.eigenvalues();
+  if (!(eig[1] > 1e-12 * std::max(1e-300, eig[2]))) return plane;
+  plane.normal = solver.eigenvectors().col(0).normalized();
+  plane.centroid = centroid;
+  plane.curvature = eig.sum() > 0 ? std::max(0.0, eig[0]) / eig.sum() : 0;
+  plane.ok = true;
+  return plane;
+}
 
 WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,
                                         const WeightedRansacParams& params, Random& random) {

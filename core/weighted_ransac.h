@@ -40,6 +40,16 @@ struct WeightedPlaneFit {
   int iterations = 0;
 };
 
+struct PcaPlane {
+  bool ok = false;  // false: fewer than 3 members, no weight, or all collinear
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(), centroid = Eigen::Vector3d::Zero();
+  double curvature = 0;  // lambda_min / sum of the weighted covariance
+};
+
+// The plane through the weighted mean of points[members] along their least weighted spread
+// (PCA); weights null: all alike.
+PcaPlane planeByPca(const Eigen::Vector3d* points, const double* weights, const std::vector<std::uint32_t>& members);
+
 // Fits a plane to points[0..n) with weights[0..n) (non-negative). The best hypothesis is refined
 // by weighted PCA of its inliers, whose set is then taken again against the refined plane.
 WeightedPlaneFit fitPlaneWeightedRansac(const Eigen::Vector3d* points, const double* weights, std::size_t n,

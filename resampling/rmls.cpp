@@ -5,7 +5,6 @@
 #include <unordered_set>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "core/errors.h"
 #include "core/features.h"
@@ -307,19 +306,11 @@ class LocalSurface {
   }
 
   // The plane through the mean of the neighbours `members` along their least spread (PCA), its
-  // normal on the side of `wransac`'s; `wransac` itself where they are too few.
+  // normal on the side of `wransac`'s; `wransac` itself where they do not span a plane.
   Frame pcaFrameOf(const std::vector<std::uint32_t>& members, const Frame& wransac) const {
-    if (members.size() < 3) return wransac;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::uint32_t j : members) mean += offsets_[j];
-    mean /= double(members.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::uint32_t j : members) cov.noalias() += (offsets_[j] - mean) * (offsets_[j] - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-    solver.computeDirect(cov);
-    const Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
-    if (!normal.allFinite()) return wransac;
-    return Frame(normal.dot(wransac.n) < 0 ? -normal : normal, mean);
+    const PcaPlane plane = planeByPca(offsets_.data(), nullptr, members);
+    if (!plane.ok) return wransac;
+    return Frame(plane.normal.dot(wransac.n) < 0 ? -plane.normal : plane.normal, plane.centroid);
   }
 
   // The height polynomial over the plane `frame` fitted to the neighbours `members` with
