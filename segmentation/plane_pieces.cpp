@@ -175,6 +175,7 @@ double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::V
 
 // Andrew's monotone chain: counter-clockwise in (u, v), which is counter-clockwise from above.
 std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> q) {
+  if (q.size() < 3) return q;
   std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   std::vector<Eigen::Vector2d> hull(2 * q.size());
   std::size_t k = 0;

@@ -90,6 +90,50 @@ bool continuesBelow(const StandingSpace& space, const KnnIndex* under, const std
   return 2 * over_something > beyond;
 }
 
+// The area of a convex outline on a plane with unit normal `up`, and of the ring `width` wide
+// round it (the outline's perimeter times the width, plus a disc at its corners).
+double outlineArea(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < outline.size(); ++i) sum += outline[i].cross(outline[(i + 1) % outline.size()]);
+  return std::abs(up.dot(sum)) / 2;
+}
+
+double ringArea(const std::vector<Eigen::Vector3d>& outline, double width) {
+  double perimeter = 0;
+  for (std::size_t i = 0; i < outline.size(); ++i) perimeter += (outline[(i + 1) % outline.size()] - outline[i]).norm();
+  return perimeter * width + M_PI * width * width;
+}
+
+// Whether a cluster that does not reach down to the surface hides the surface under the
+// outline of its part over it, which is seen round it: no view saw under it, so its foot was as
+// unseen as the surface there (a box whose sides the views saw edge-on or from behind), and it
+// stands there. Something floating above a surface leaves the surface under it seen by views
+// from the side. Undecided, and so floating, where the ring round it holds too few points to tell.
+bool hidesTheSurfaceUnderIt(const Cloud& cloud, const SupportSurface& surface, const StandingSpace& space,
+                            const std::vector<std::uint32_t>& cluster, const ObjectParams& params) {
+  const Eigen::Vector3d up = surface.plane.head<3>();
+  std::vector<Eigen::Vector3d> points;
+  for (std::uint32_t k : cluster)
+    if (!space.beyond[k]) points.push_back(space.above[k].getVector3fMap().cast<double>());
+  const std::vector<Eigen::Vector3d> outline = outlineOnPlane(points, up, surface.plane[3]);
+  if (outline.size() < 3) return false;
+  const double ring = params.hidden_surface_ring;
+  Eigen::AlignedBox3d reach;
+  for (const Eigen::Vector3d& p : outline) reach.extend(p);
+  reach.min().array() -= ring + params.min_height;
+  reach.max().array() += ring + params.min_height;
+  std::size_t under = 0, round = 0;
+  for (std::uint32_t i : surface.points) {
+    const Eigen::Vector3d p = cloud[i].getVector3fMap().cast<double>();
+    if (!reach.contains(p)) continue;
+    const double outside = distanceOutsideOutline(outline, up, p);
+    under += outside == 0;
+    round += outside > 0 && outside <= ring;
+  }
+  const double expected_under = double(round) * outlineArea(outline, up) / ringArea(outline, ring);
+  return expected_under >= double(params.min_points) && double(under) < params.hidden_surface_share * expected_under;
+}
+
 }  // namespace
 
 ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface) {
@@ -124,9 +168,12 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       double lowest = 1e300;
       for (std::uint32_t k : cluster) lowest = std::min(lowest, space.height[k]);
       const std::size_t beyond = std::count_if(cluster.begin(), cluster.end(), [&](std::uint32_t k) { return space.beyond[k]; });
-      // Floating: not standing on the surface. Beyond the outline the foot of what stands there
-      // is as unseen as the surface is.
-      if (lowest > (2 * beyond > cluster.size() ? params.edge_contact_distance : params.contact_distance)) continue;
+      // Floating: not standing on the surface, unless its foot is as unseen as the surface
+      // under it (beyond the outline, or hidden by the object itself).
+      const bool mostly_beyond = 2 * beyond > cluster.size();
+      if (lowest > (mostly_beyond ? params.edge_contact_distance : params.contact_distance) &&
+          !hidesTheSurfaceUnderIt(cloud, surfaces[s], space, cluster, params))
+        continue;
       if (beyond > 0 && continuesBelow(space, under.get(), cluster, surfaces[s], params)) continue;
       for (const auto& part : splitAtConcaveFolds(space.above, cluster, params.split))
         if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, space.origin), s));

@@ -26,7 +26,11 @@ struct ObjectParams {
   double max_height = 0.50;        // metres above the surface: higher points are not on it
   double cluster_distance = 0.015; // metres: points closer than this belong to one object
   std::size_t min_points = 30;
-  double contact_distance = 0.04;  // metres: an object's lowest point is at most this high
+  double contact_distance = 0.04;  // metres: an object's lowest point is at most this high ...
+  // ... unless the surface under its outline is seen at under this share of its density in a
+  // ring this wide round it: no view saw under it, nor so its foot (0: off).
+  double hidden_surface_share = 0.1;
+  double hidden_surface_ring = 0.03;  // metres
   // Metres beyond the surface's outline that objects may stand (a sensor looking across a table
   // misses its front strip), unless they go on below the surface there, down to under_depth.
   // An object mostly beyond it may begin up to edge_contact_distance high: its foot is as unseen

@@ -25,16 +25,17 @@ struct TableView {
   std::vector<ObjectCandidate> objects;
 };
 
-// A 60 x 60 cm table top at 0.75 m under the given objects, seen by a sensor 1 m in front and
-// 0.7 m above it, rays about 1.3 mm apart at the objects, 1 mm range noise; the objects found on
-// the table's outline from `outline_front` (y) back.
+// A 60 x 60 cm table top at 0.75 m under the given objects, seen by a sensor at `eye` (by
+// default 1 m in front and 0.7 m above it) looking at its middle, rays 1.2 milliradians apart
+// (about 1.3 mm at the objects), 1 mm range noise; the objects found on the table's outline from
+// `outline_front` (y) back.
 TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random,
-                      double outline_front = -0.3) {
+                      double outline_front = -0.3, const Eigen::Vector3d& eye = Eigen::Vector3d(0, -1.0, 1.45)) {
   sim::TriangleMesh scene;
   scene.append(sim::makeBox({0.6, 0.6, 0.02}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.74)), 0);
   for (std::size_t k = 0; k < objects.size(); ++k)
     scene.append(objects[k].first, Eigen::Isometry3d(Eigen::Translation3d(objects[k].second)), int(k) + 1);
-  const Eigen::Vector3d eye(0, -1.0, 1.45), target(0, 0, 0.8);
+  const Eigen::Vector3d target(0, 0, 0.8);
   const Eigen::Vector3d forward = (target - eye).normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(),
                         down = forward.cross(right);
   const double angle = 0.0012;  // radians between rays
@@ -171,6 +172,21 @@ TEST(TabletopObjects, AMugBeyondTheOutlineIsAnObjectAChairBackIsNot) {
   for (std::uint32_t i : view.objects[0].points) of_mug += view.part[i] == 1;
   EXPECT_GE(double(of_mug), 0.95 * double(view.objects[0].points.size()));
   EXPECT_NEAR(view.objects[0].centroid.y(), -0.24, 0.01);
+}
+
+// A sensor right above a box sees its top and none of its sides, nor the table under it: the top
+// floats 24 cm over the table, and is still a box standing there. A board that does float 20 cm
+// over the table leaves the table under it seen from the side, and is no object on it; nor is
+// one floating beyond the table's outline, where no surface could be seen under it.
+TEST(TabletopObjects, ABoxSeenOnlyFromAboveStandsOnTheTableABoardAboveItFloats) {
+  Random random(20, 0);
+  const TableView from_above = viewOfTable({{sim::makeBox({0.14, 0.21, 0.24}), {0, 0, 0.87}}}, random, -0.3, {0, -0.02, 1.65});
+  ASSERT_EQ(from_above.objects.size(), 1u);
+  EXPECT_NEAR(from_above.objects[0].centroid.z(), 0.87, 0.01);
+  EXPECT_NEAR(from_above.objects[0].bbox.min().z(), 0.75, 0.01);
+  const TableView boards = viewOfTable({{sim::makeBox({0.20, 0.15, 0.01}), {0, 0, 0.955}},
+                                        {sim::makeBox({0.20, 0.05, 0.01}), {0.15, -0.26, 0.955}}}, random, -0.22);
+  EXPECT_TRUE(boards.objects.empty());
 }
 
 // The sensor sees the front of a can and the top and front of a box. Each object's centre is the
