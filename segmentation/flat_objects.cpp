@@ -95,22 +95,45 @@ int ownerOf(const FlatPart& part, const Cloud& cloud, const SupportSurface& surf
 bool FlatBand::hasRoom() const { return noise_height < object_height; }
 
 LowPoints::LowPoints(const SupportSurface& surface, const FlatBand& band, const ObjectParams& params)
-    : up_(surface.plane.head<3>()), band_(band), cos_top_(std::cos(params.flat_top_angle * M_PI / 180)) {}
+    : up_(surface.plane.head<3>()), band_(band), cos_top_(std::cos(params.flat_top_angle * M_PI / 180)),
+      top_distance_(params.cluster_distance) {}
 
 void LowPoints::offer(const Point& point, std::uint32_t index, double h) {
   if (h > band_.object_height || h < -band_.noise_height) return;
   cloud.push_back(point);
   origin.push_back(index);
   height.push_back(h);
-  if (h > band_.noise_height && std::abs(up_.dot(point.getNormalVector3fMap().cast<double>())) > cos_top_) tops.push_back(point);
+  faces_up_.push_back(std::abs(up_.dot(point.getNormalVector3fMap().cast<double>())) > cos_top_);
 }
 
-void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const FlatBand& band, const LowPoints& low,
+void LowPoints::settle(const ObjectParams& params, int threads) {
+  if (!band_.hasRoom() && params.flat_smoothing_radius > 0 && !cloud.empty()) {
+    std::vector<double> mean(height.size());
+    const KnnIndex index(cloud, threads);
+    forEachNeighbourhood(index, 0, float(params.flat_smoothing_radius), threads, "flat objects",
+                         [&](std::size_t k, const std::uint32_t* near, const float*, std::size_t count) {
+                           double sum = 0;
+                           for (std::size_t n = 0; n < count; ++n) sum += height[near[n]];
+                           mean[k] = sum / double(count);
+                         });
+    height = std::move(mean);
+    std::vector<double> distance;
+    for (double h : height) distance.push_back(std::abs(h));
+    band_.noise_height = std::max(params.smoothed_flat_min_height, params.surface_sigmas * 1.4826 * median(std::move(distance)));
+    top_distance_ = std::max(top_distance_, 2 * params.flat_smoothing_radius);
+  }
+  if (!band_.hasRoom()) return;
+  for (std::size_t k = 0; k < cloud.size(); ++k)
+    if (height[k] > band_.noise_height && faces_up_[k]) tops.push_back(cloud[k]);
+}
+
+void addFlatObjects(const Cloud& cloud, const SupportSurface& surface, std::size_t s, const LowPoints& low,
                     const ObjectParams& params, int threads, std::vector<ObjectCandidate>& objects) {
+  const FlatBand& band = low.band();
   if (!band.hasRoom() || low.tops.size() < params.min_points) return;
   std::vector<char> claimed(low.cloud.size(), 0);
   // The largest first: a smaller piece whose centre lies inside an earlier part joins it.
-  auto clusters = euclideanClusters(low.tops, params.cluster_distance, threads);
+  auto clusters = euclideanClusters(low.tops, low.topDistance(), threads);
   std::stable_sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   for (const auto& cluster : clusters) {
     if (cluster.size() < params.min_points) break;

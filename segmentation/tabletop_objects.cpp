@@ -56,7 +56,7 @@ StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, c
     if (h > params.max_height || h < -params.under_depth) continue;
     const double outside = distanceOutsideOutline(surface.polygon, up, p);
     if (outside > params.edge_margin + params.cluster_distance) continue;
-    if (outside == 0 && band.hasRoom()) space.low.offer(cloud[i], i, h);
+    if (outside == 0) space.low.offer(cloud[i], i, h);
     if (h < -min_height && outside > 0) {
       Point flat = cloud[i];
       flat.getVector3fMap() = (p - h * up).cast<float>();
@@ -160,7 +160,8 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
     const double noise_height = noiseHeight(cloud, surfaces[s], params);
     const double min_height = std::clamp(noise_height, params.lowest_min_height, params.min_height);
     const FlatBand band{noise_height, min_height};
-    const StandingSpace space = standingSpace(cloud, surfaces[s], band, params, taken);
+    StandingSpace space = standingSpace(cloud, surfaces[s], band, params, taken);
+    space.low.settle(params, threads);
     const std::unique_ptr<KnnIndex> under = space.under.empty() ? nullptr : std::make_unique<KnnIndex>(space.under, threads);
     std::vector<ObjectCandidate> on_surface;
     for (const auto& cluster : euclideanClusters(space.above, params.cluster_distance, threads)) {
@@ -178,7 +179,7 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       for (const auto& part : splitAtConcaveFolds(space.above, cluster, params.split))
         if (part.size() >= params.min_points) on_surface.push_back(objectOf(cloud, originOf(part, space.origin), s));
     }
-    addFlatObjects(cloud, surfaces[s], s, band, space.low, params, threads, on_surface);
+    addFlatObjects(cloud, surfaces[s], s, space.low, params, threads, on_surface);
     for (ObjectCandidate& o : on_surface) {
       const ObjectExtent extent = objectExtent(cloud, o.points, surfaces[s].plane, params.extent);
       o.centroid = extent.centre;

@@ -39,6 +39,11 @@ struct ObjectParams {
   double under_depth = 0.30;
   double edge_contact_distance = 0.10;
   double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
+  // Metres: where the surface's noise swamps flat objects, heights are averaged over this radius
+  // (0: off), and a flat object must stand at least smoothed_flat_min_height out: averaging
+  // leaves the surface's own unevenness (scans fused a few millimetres apart), not only noise.
+  double flat_smoothing_radius = 0.02;
+  double smoothed_flat_min_height = 0.01;
   ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
   ExtentParams extent;             // each object's centre and box from the part seen
 };

@@ -25,41 +25,50 @@ struct TableView {
   std::vector<ObjectCandidate> objects;
 };
 
-// A 60 x 60 cm table top at 0.75 m under the given objects, seen by a sensor at `eye` (by
-// default 1 m in front and 0.7 m above it) looking at its middle, rays 1.2 milliradians apart
-// (about 1.3 mm at the objects), 1 mm range noise; the objects found on the table's outline from
-// `outline_front` (y) back.
+// How the table is seen: by default by a sensor 1 m in front of it and 0.7 m above it, looking at
+// its middle, rays 1.2 milliradians apart (about 1.3 mm at the objects), 1 mm range noise.
+struct ViewOptions {
+  double outline_front = -0.3;  // y: the table's outline, as found, from here back
+  Eigen::Vector3d eye = Eigen::Vector3d(0, -1.0, 1.45);
+  double range_noise = 0.001;   // metres
+  double normal_radius = 0.01;  // metres
+  int ray_stride = 1;           // every this many rays across and down
+};
+
+// A 60 x 60 cm table top at 0.75 m under the given objects, seen as `options` say, and the
+// objects found on it.
 TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random,
-                      double outline_front = -0.3, const Eigen::Vector3d& eye = Eigen::Vector3d(0, -1.0, 1.45)) {
+                      const ViewOptions& options = {}) {
   sim::TriangleMesh scene;
   scene.append(sim::makeBox({0.6, 0.6, 0.02}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.74)), 0);
   for (std::size_t k = 0; k < objects.size(); ++k)
     scene.append(objects[k].first, Eigen::Isometry3d(Eigen::Translation3d(objects[k].second)), int(k) + 1);
-  const Eigen::Vector3d target(0, 0, 0.8);
+  const Eigen::Vector3d eye = options.eye, target(0, 0, 0.8);
   const Eigen::Vector3d forward = (target - eye).normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(),
                         down = forward.cross(right);
   const double angle = 0.0012;  // radians between rays
   const sim::Raycaster caster(scene);
   TableView view;
-  for (int j = -250; j <= 250; ++j)
-    for (int i = -350; i <= 350; ++i) {
+  for (int j = -250; j <= 250; j += options.ray_stride)
+    for (int i = -350; i <= 350; i += options.ray_stride) {
       const Eigen::Vector3d ray = (forward + right * (i * angle) + down * (j * angle)).normalized();
       const auto hit = caster.cast(eye, ray, 3.0);
       if (!hit) continue;
       Point q;
-      q.getVector3fMap() = (eye + (hit->range + 0.001 * random.gaussian()) * ray).cast<float>();
+      q.getVector3fMap() = (eye + (hit->range + options.range_noise * random.gaussian()) * ray).cast<float>();
       view.cloud.push_back(q);
       view.part.push_back(scene.face_part[hit->face]);
     }
   NormalParams normals;
-  normals.radius = 0.01;
+  normals.radius = options.normal_radius;
   normals.viewpoint = eye.cast<float>();
   estimateNormals(view.cloud, normals);
   SupportSurface table;
   for (std::uint32_t i = 0; i < view.cloud.size(); ++i)
-    if (view.part[i] == 0 && std::abs(view.cloud[i].z - 0.75) < 0.01) table.points.push_back(i);
+    if (view.part[i] == 0 && std::abs(view.cloud[i].z - 0.75) < 2.5 * options.range_noise + 0.0075) table.points.push_back(i);
   table.plane = Eigen::Vector4d(0, 0, 1, -0.75);
-  table.polygon = {{-0.3, outline_front, 0.75}, {0.3, outline_front, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
+  const double front = options.outline_front;
+  table.polygon = {{-0.3, front, 0.75}, {0.3, front, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
   view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{});
   return view;
 }
@@ -160,13 +169,28 @@ TEST(TabletopObjects, AMugOnABookIsTwoObjects) {
   expectOneObjectPerPlacedObject(view, 2);
 }
 
+// In 1 cm of range noise the table's points spread as far as a 2 cm disc stands out of it, so
+// no height alone tells them apart; their means over 2 cm do. A board 6 mm thick, as high as
+// two scans of the table fused apart might leave a piece of it, stays part of the table.
+TEST(TabletopObjects, AFlatDiscInNoiseAsWideAsItIsTallIsFoundOnAveragedHeights) {
+  Random random(21, 0);
+  ViewOptions noisy;
+  noisy.range_noise = 0.010;
+  noisy.normal_radius = 0.03;
+  noisy.ray_stride = 4;
+  const TableView view = viewOfTable({{sim::makeCylinder(0.11, 0.02), {0.1, 0, 0.75}},
+                                      {sim::makeBox({0.2, 0.2, 0.006}), {-0.15, 0.1, 0.753}}}, random, noisy);
+  expectOneObjectPerPlacedObject(view, 1);
+  EXPECT_LT((view.objects[0].centroid.head<2>() - Eigen::Vector2d(0.1, 0)).norm(), 0.02);
+}
+
 // A sensor looking across a table often misses its front strip, and the table's outline ends
 // short of what stands there. A mug there is still an object; a chair's back rising past the
 // table's edge, which goes on below the table top, is not.
 TEST(TabletopObjects, AMugBeyondTheOutlineIsAnObjectAChairBackIsNot) {
   Random random(19, 0);
   const TableView view = viewOfTable({{sim::makeKitchenware("mug", random), {0.1, -0.24, 0.75}},
-                                      {sim::makeBox({0.4, 0.02, 0.45}), {-0.1, -0.315, 0.625}}}, random, -0.22);
+                                      {sim::makeBox({0.4, 0.02, 0.45}), {-0.1, -0.315, 0.625}}}, random, {-0.22});
   ASSERT_EQ(view.objects.size(), 1u);
   std::size_t of_mug = 0;
   for (std::uint32_t i : view.objects[0].points) of_mug += view.part[i] == 1;
@@ -180,12 +204,12 @@ TEST(TabletopObjects, AMugBeyondTheOutlineIsAnObjectAChairBackIsNot) {
 // one floating beyond the table's outline, where no surface could be seen under it.
 TEST(TabletopObjects, ABoxSeenOnlyFromAboveStandsOnTheTableABoardAboveItFloats) {
   Random random(20, 0);
-  const TableView from_above = viewOfTable({{sim::makeBox({0.14, 0.21, 0.24}), {0, 0, 0.87}}}, random, -0.3, {0, -0.02, 1.65});
+  const TableView from_above = viewOfTable({{sim::makeBox({0.14, 0.21, 0.24}), {0, 0, 0.87}}}, random, {-0.3, {0, -0.02, 1.65}});
   ASSERT_EQ(from_above.objects.size(), 1u);
   EXPECT_NEAR(from_above.objects[0].centroid.z(), 0.87, 0.01);
   EXPECT_NEAR(from_above.objects[0].bbox.min().z(), 0.75, 0.01);
   const TableView boards = viewOfTable({{sim::makeBox({0.20, 0.15, 0.01}), {0, 0, 0.955}},
-                                        {sim::makeBox({0.20, 0.05, 0.01}), {0.15, -0.26, 0.955}}}, random, -0.22);
+                                        {sim::makeBox({0.20, 0.05, 0.01}), {0.15, -0.26, 0.955}}}, random, {-0.22});
   EXPECT_TRUE(boards.objects.empty());
 }
 
