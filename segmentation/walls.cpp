@@ -64,8 +64,15 @@ std::pair<double, double> extentAlong(const Cloud& cloud, const std::vector<std:
 // The unit direction along the wall, horizontal.
 Eigen::Vector3d alongWall(const Wall& wall, const Eigen::Vector3d& up) { return up.cross(wall.plane.head<3>()).normalized(); }
 
-// Whether the plane (normal into the room) bounds the model: almost none of its points lie behind it.
-bool bounds(const Cloud& cloud, const Eigen::Vector4d& inward, const WallParams& params) {
+// Whether the plane (normal into the room) bounds the model: almost none of the model's points lie
+// behind it, and most of its own points were seen from the room (their normals, turned towards
+// the sensors, face into it). The face of a box on a table, seen from a sensor between the table
+// and the room's edge, has little behind it but was seen from behind.
+bool bounds(const Cloud& cloud, const std::vector<std::uint32_t>& points, const Eigen::Vector4d& inward,
+            const WallParams& params) {
+  std::size_t facing_in = 0;
+  for (std::uint32_t i : points) facing_in += inward.head<3>().dot(cloud[i].getNormalVector3fMap().cast<double>()) > 0;
+  if (2 * facing_in < points.size()) return false;
   std::size_t behind = 0;
   for (const Point& q : cloud) behind += inward.head<3>().dot(q.getVector3fMap().cast<double>()) + inward[3] < -params.behind_depth;
   return double(behind) <= params.max_behind_share * double(cloud.size());
@@ -89,7 +96,7 @@ std::vector<Wall> findWalls(const Cloud& cloud, const std::vector<PlanePiece>& v
     const auto [bottom, top] = extentAlong(cloud, g.points, up, 0.02);  // a few stray points do not make a wall
     const bool tall = top - bottom >= params.min_height && g.to - g.from >= params.min_width;
     if (!tall && top - bottom < params.min_bounding_height) continue;
-    w.bounding = bounds(cloud, w.plane, params);  // a pass over the whole model: only for groups high enough to be walls
+    w.bounding = bounds(cloud, g.points, w.plane, params);  // a pass over the whole model: only for groups high enough to be walls
     if (!tall && !w.bounding) continue;
     std::sort(g.points.begin(), g.points.end());
     g.points.erase(std::unique(g.points.begin(), g.points.end()), g.points.end());

@@ -79,6 +79,18 @@ TEST(Walls, ARoomsWallRunsOnWhereTooLittleOfItWasSeenForAPiece) {
   for (std::size_t i = first; i < room.cloud.size(); ++i) EXPECT_TRUE(at[i]) << i;
 }
 
+// A box near the room's edge, seen from a sensor between it and that edge: its front face has
+// almost nothing behind it, but it was seen from outside the room it would bound, so it is no
+// wall (a wall there would claim what stands along its plane across the room).
+TEST(Walls, ABoxFaceSeenFromTheRoomsEdgeIsNoWall) {
+  RoomCorner room;
+  addBox(room.cloud, {1.5, 0.1, 0}, {1.9, 0.3, 0.5});
+  const std::vector<Wall> walls = findWalls(room.cloud, findVerticalPieces(room.cloud, FrontParams{}), {}, Eigen::Vector3d::UnitZ(), {});
+  EXPECT_EQ(walls.size(), 2u);
+  for (const Wall& w : walls)
+    EXPECT_FALSE(std::abs(w.plane.y()) > 0.99 && std::abs(std::abs(w.plane[3]) - 0.1) < 0.01) << "a wall through the box's face";
+}
+
 TEST(Obstacles, WhatStandsOnTheFloorIsBoxedAlsoWhenItsLegsAreHidden) {
   const RoomCorner room;
   EnvironmentParams params;
