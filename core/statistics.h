@@ -22,6 +22,13 @@ T median(std::vector<T> values) {
   return quantile(std::move(values), 0.5);
 }
 
+// The standard deviation of normal noise whose absolute deviations (from its centre) these are:
+// 1.4826 times their median, unmoved by up to half of them being outliers. Undefined for none.
+template <typename T>
+double robustSigma(std::vector<T> absolute_deviations) {
+  return 1.4826 * double(median(std::move(absolute_deviations)));
+}
+
 // The probability that `k` or more of `n` independent trials succeed, each with probability `p`.
 inline double binomialTail(int k, int n, double p) {
   if (k <= 0) return 1;

@@ -52,7 +52,7 @@ double adaptedBand(const Eigen::Vector3d* points, const WeightedPlaneFit& fit, c
   std::vector<double> d;
   for (std::uint32_t i : fit.inliers) d.push_back(std::abs(fit.normal.dot(points[i] - fit.centroid)));
   if (d.empty()) return fit.band;
-  const double sigma = 1.4826 * median(std::move(d));
+  const double sigma = robustSigma(std::move(d));
   return std::clamp(p.band_sigmas * sigma, p.band_min * p.inlier_distance, p.band_max * p.inlier_distance);
 }
 

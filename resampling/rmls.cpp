@@ -149,7 +149,7 @@ class HeightPolynomial {
   double residualScale(const std::vector<Eigen::Vector3d>& uvw, const Eigen::VectorXd& c) {
     residuals_.resize(uvw.size());
     for (std::size_t j = 0; j < uvw.size(); ++j) residuals_[j] = std::abs(uvw[j].z() - evaluate(c, uvw[j].x(), uvw[j].y()).height);
-    return 1.4826 * median(residuals_);
+    return robustSigma(residuals_);
   }
 
   // The height at (u0, v0) is x0' A^-1 X' W z: with independent noise of unit variance its
@@ -365,7 +365,7 @@ double weightFactor(const KnnIndex& index, const RmlsParams& p) {
   std::vector<float> mean = meanNeighbourDistances(index, static_cast<std::size_t>(p.weight_neighbours), p.threads, "RMLS weights");
   const double mu = median(mean);
   for (float& m : mean) m = static_cast<float>(std::abs(m - mu));
-  const double sigma = 1.4826 * median(mean);
+  const double sigma = robustSigma(mean);
   return std::max(mu + p.weight_stddev_multiplier * sigma, 1e-12);
 }
 

@@ -67,7 +67,7 @@ bool standsOut(const FlatPart& part, const FlatBand& band, const ObjectParams& p
     level = median(part.ring_heights);
     std::vector<double> deviation;
     for (double h : part.ring_heights) deviation.push_back(std::abs(h - level));
-    spread = 1.4826 * median(std::move(deviation));
+    spread = robustSigma(std::move(deviation));
   }
   const double step = median(part.top_heights) - level;
   return step > std::max(band.noise_height, params.surface_sigmas * spread);
@@ -119,7 +119,7 @@ void LowPoints::settle(const ObjectParams& params, int threads) {
     height = std::move(mean);
     std::vector<double> distance;
     for (double h : height) distance.push_back(std::abs(h));
-    band_.noise_height = std::max(params.smoothed_flat_min_height, params.surface_sigmas * 1.4826 * median(std::move(distance)));
+    band_.noise_height = std::max(params.smoothed_flat_min_height, params.surface_sigmas * robustSigma(std::move(distance)));
     top_distance_ = std::max(top_distance_, 2 * params.flat_smoothing_radius);
   }
   if (!band_.hasRoom()) return;

@@ -247,7 +247,7 @@ class LocalLevel {
         if (means.size() < 20) continue;
         const double m = median(means);
         for (double& v : means) v = std::abs(v - m);
-        level_[bt * bw_ + bs] = m, spread_[bt * bw_ + bs] = 1.4826 * median(means);
+        level_[bt * bw_ + bs] = m, spread_[bt * bw_ + bs] = robustSigma(means);
       }
   }
   double level(int c) const { return level_[block(c)]; }
@@ -425,7 +425,7 @@ std::vector<bool> gapCells(const PlaneImage& im, const std::vector<bool>& occupi
   const double background = ratios.empty() ? 0 : median(ratios);
   std::vector<double> deviations;
   for (double r : ratios) deviations.push_back(std::abs(r - background));
-  const double spread = deviations.empty() ? 0 : 1.4826 * median(std::move(deviations));
+  const double spread = deviations.empty() ? 0 : robustSigma(std::move(deviations));
   const double gap_level = background + std::max(0.25, 4 * spread);
   const double behind_share = seen_all > 0 ? double(behind_all) / double(seen_all) : 0;
   std::vector<bool> gap(occupied.size(), false);

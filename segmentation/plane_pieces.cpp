@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "core/polygon.h"
 #include "core/random.h"
 #include "core/weighted_ransac.h"
 #include "segmentation/concave_outline.h"
@@ -215,6 +216,13 @@ std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& 
 std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& up,
                                                    double offset, double alpha_radius, double tolerance) {
   return outlineInPlane(points, up, offset, [&](const std::vector<Eigen::Vector2d>& q) { return concaveOutline(q, alpha_radius, tolerance); });
+}
+
+double outlineArea(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up) {
+  const PlaneBasis basis(up);
+  std::vector<Eigen::Vector2d> q;
+  for (const Eigen::Vector3d& v : outline) q.push_back(basis.project(v));
+  return std::abs(doubleSignedArea(q)) / 2;
 }
 
 bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up, const Eigen::Vector3d& p) {

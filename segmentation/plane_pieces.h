@@ -47,6 +47,9 @@ std::vector<Eigen::Vector3d> outlineOnPlane(const std::vector<Eigen::Vector3d>& 
 std::vector<Eigen::Vector3d> concaveOutlineOnPlane(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal,
                                                    double offset, double alpha_radius, double tolerance);
 
+// The area inside an outline on the plane with unit normal `normal`.
+double outlineArea(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& normal);
+
 // Whether `p` projected along `normal` falls inside the convex outline.
 bool insideOutline(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& normal, const Eigen::Vector3d& p);
 

@@ -27,7 +27,7 @@ double noiseHeight(const Cloud& cloud, const SupportSurface& surface, const Obje
   if (surface.points.empty()) return params.min_height;
   std::vector<double> distance;
   for (std::uint32_t i : surface.points) distance.push_back(std::abs(heightAbove(surface, cloud[i].getVector3fMap().cast<double>())));
-  return params.surface_sigmas * 1.4826 * median(std::move(distance));
+  return params.surface_sigmas * robustSigma(std::move(distance));
 }
 
 // The points that may stand on a surface: above where objects begin, up to max_height, over its
@@ -90,14 +90,8 @@ bool continuesBelow(const StandingSpace& space, const KnnIndex* under, const std
   return 2 * over_something > beyond;
 }
 
-// The area of a convex outline on a plane with unit normal `up`, and of the ring `width` wide
-// round it (the outline's perimeter times the width, plus a disc at its corners).
-double outlineArea(const std::vector<Eigen::Vector3d>& outline, const Eigen::Vector3d& up) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < outline.size(); ++i) sum += outline[i].cross(outline[(i + 1) % outline.size()]);
-  return std::abs(up.dot(sum)) / 2;
-}
-
+// The area of the ring `width` wide round a convex outline: its perimeter times the width, plus
+// a disc at its corners.
 double ringArea(const std::vector<Eigen::Vector3d>& outline, double width) {
   double perimeter = 0;
   for (std::size_t i = 0; i < outline.size(); ++i) perimeter += (outline[(i + 1) % outline.size()] - outline[i]).norm();
