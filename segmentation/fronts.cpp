@@ -275,6 +275,49 @@ class Proudness {
   LocalLevel local_;
 };
 
+// The bounding region of some cells.
+Region extentOf(const PlaneImage& im, const std::vector<int>& cells) {
+  Region r{1e9, -1e9, 1e9, -1e9};
+  for (int c : cells) {
+    const int s = c % im.width, t = c / im.width;
+    r.s0 = std::min(r.s0, double(s)), r.s1 = std::max(r.s1, double(s + 1));
+    r.t0 = std::min(r.t0, double(t)), r.t1 = std::max(r.t1, double(t + 1));
+  }
+  return r;
+}
+
+// Whether two pieces of proud cells are parts of one horizontal bar, which noise or the
+// shadows of its posts broke: both wider than tall, on the same rows, a few centimetres apart.
+// The handles of two fronts side by side are farther apart (a pair of doors' knobs by twice
+// their inset less their width) or differ in shape (a knob beside a bar).
+bool piecesOfOneBar(const Region& a, const Region& b, double cell) {
+  constexpr double kPieceGap = 0.03;  // metres
+  const bool same_rows = std::abs(a.t0 - b.t0) <= 1 && std::abs(a.t1 - b.t1) <= 1;
+  const bool flat = a.width() > a.height() && b.width() > b.height();
+  return same_rows && flat && std::max(a.s0, b.s0) - std::min(a.s1, b.s1) <= kPieceGap / cell;
+}
+
+// The flagged cells of each component of `grown`, with the pieces of one bar joined (`grown`
+// already joins pieces up to two empty cells apart). Pieces of fewer than three cells are
+// noise's as often as a bar's, and stay apart.
+std::vector<std::vector<int>> handleGroups(const PlaneImage& im, const std::vector<bool>& grown, const std::vector<bool>& flag) {
+  constexpr std::size_t kLeastPiece = 3;  // cells
+  std::vector<std::vector<int>> groups;
+  for (std::vector<int> group : components(im, grown)) {
+    group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !flag[c]; }), group.end());
+    if (!group.empty()) groups.push_back(std::move(group));
+  }
+  for (std::size_t i = 0; i < groups.size(); ++i)
+    for (std::size_t j = i + 1; j < groups.size(); ++j) {
+      if (groups[i].size() < kLeastPiece || groups[j].size() < kLeastPiece) continue;
+      if (!piecesOfOneBar(extentOf(im, groups[i]), extentOf(im, groups[j]), im.cell)) continue;
+      groups[i].insert(groups[i].end(), groups[j].begin(), groups[j].end());
+      groups.erase(groups.begin() + long(j));
+      j = i;  // the joined piece may now reach others
+    }
+  return groups;
+}
+
 // Handles: compact groups of cells whose points stand out of the plane on average (robust to
 // noise wider than the handle's height), surrounded by the plane and away from the image's
 // border (a counter's edge or a chair in front is no handle). Out of the local level, a group's
@@ -286,7 +329,7 @@ class Proudness {
 // pools only lift the edges of panels standing out a little; pools along strips, tried for
 // bars one cell wide, also lift the sensor's small clusters of dust in front of a surface.)
 std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height, double rim_height) {
-  constexpr double kHandleSolidity = 0.2;
+  constexpr double kHandleSolidity = 0.15, kFarShare = 0.2;
   const Proudness cells(im, cellOffsets(im)), pooled(im, pooledOffsets(im));
   const auto standsOut = [&](int c, double least, double spreads, bool rim) {
     const auto at = [&](const Proudness& field) {
@@ -301,14 +344,8 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
   const std::vector<bool> grown = dilated(im, rim);  // a bar seen in pieces (its posts shadow it) is one handle
   std::vector<ImageHandle> handles;
   const double cell = im.cell;
-  for (std::vector<int> group : components(im, grown)) {
-    group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !rim[c]; }), group.end());
-    Region r{1e9, -1e9, 1e9, -1e9};
-    for (int c : group) {
-      const int s = c % im.width, t = c / im.width;
-      r.s0 = std::min(r.s0, double(s)), r.s1 = std::max(r.s1, double(s + 1));
-      r.t0 = std::min(r.t0, double(t)), r.t1 = std::max(r.t1, double(t + 1));
-    }
+  for (const std::vector<int>& group : handleGroups(im, grown, rim)) {
+    const Region r = extentOf(im, group);
     const bool at_border = r.s0 <= 1 || r.t0 <= 1 || r.s1 >= im.width - 1 || r.t1 >= im.height - 1;
     if (group.size() < 5 || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5) continue;
     // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
@@ -321,7 +358,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
     // in front of a wall would).
     int near = 0, far = 0;
     for (int c : group) near += im.front_count[c], far += im.beyond[c];
-    if (far > kHandleSolidity * near) continue;
+    if (far > kFarShare * near) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
@@ -756,14 +793,10 @@ bool bordering(const Region& a, const Region& b) {
 
 // The bounding region of the occupied cells.
 Region occupiedBounds(const std::vector<bool>& occupied, const PlaneImage& im) {
-  Region r{1e9, -1e9, 1e9, -1e9};
-  for (int t = 0; t < im.height; ++t)
-    for (int s = 0; s < im.width; ++s)
-      if (occupied[im.index(s, t)]) {
-        r.s0 = std::min(r.s0, double(s)), r.s1 = std::max(r.s1, double(s + 1));
-        r.t0 = std::min(r.t0, double(t)), r.t1 = std::max(r.t1, double(t + 1));
-      }
-  return r;
+  std::vector<int> cells;
+  for (int c = 0; c < int(occupied.size()); ++c)
+    if (occupied[c]) cells.push_back(c);
+  return extentOf(im, cells);
 }
 
 DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<double, 4>& support) {

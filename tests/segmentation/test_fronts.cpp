@@ -97,6 +97,26 @@ TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
   }
 }
 
+TEST(Fronts, ABarSeenInTwoPiecesIsOneHandle) {
+  // The row of the test above, its top drawer's bar seen only at its two ends (noise, or the
+  // shadows of its posts, hid 3 cm of its middle: three empty cells of the plane image). Two
+  // pieces side by side at one height would be the handles of two fronts, and the layout would
+  // cut the drawer stack in two.
+  const auto box = [](double x0, double z0, double x1, double z1) {
+    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
+  };
+  const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
+                                           box(0.94, 0.80, 0.98, 0.82), box(1.01, 0.80, 1.06, 0.82),
+                                           box(0.94, 0.59, 1.06, 0.61), box(0.94, 0.34, 1.06, 0.36)});
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
+  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
+                                                       {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
+  ASSERT_TRUE(fronts[4].handle.has_value());
+  EXPECT_EQ(fronts[4].handle->kind, "bar");
+  EXPECT_NEAR(fronts[4].handle->position.x(), 1.0, 0.01);
+}
+
 // How a range camera sees a base-unit row facing -y: the spacing of its points, and the knobs.
 struct CameraRow {
   double spacing = 0.0025;       // metres: 16 points a square centimetre, seen from about 1.5 m
@@ -230,8 +250,10 @@ TEST_P(CameraKitchenFronts, AreFoundWhereTheRowIsSeenSparsely) {
   EXPECT_GE(scores["door_drawer_accuracy"].get<double>(), 0.95) << scores.dump();
 }
 
-// Seed 1: a drawer's knob at the height of the next door's bar; seed 5: knobs at the sparse end.
-INSTANTIATE_TEST_SUITE_P(Seeds, CameraKitchenFronts, ::testing::Values(1u, 5u));
+// Seed 1: a drawer's knob at the height of the next door's bar; seed 5: knobs at the sparse end;
+// seed 3: a door's bar whose proud cells noise scatters thinly over its extent; seed 9: a stack
+// of drawers whose top bar shows in two pieces.
+INSTANTIATE_TEST_SUITE_P(Seeds, CameraKitchenFronts, ::testing::Values(1u, 5u, 3u, 9u));
 
 }  // namespace
 }  // namespace kitchenmap
