@@ -307,12 +307,18 @@ std::vector<std::vector<int>> handleGroups(const PlaneImage& im, const std::vect
     group.erase(std::remove_if(group.begin(), group.end(), [&](int c) { return !flag[c]; }), group.end());
     if (!group.empty()) groups.push_back(std::move(group));
   }
+  std::vector<Region> extents;
+  for (const std::vector<int>& group : groups) extents.push_back(extentOf(im, group));
   for (std::size_t i = 0; i < groups.size(); ++i)
     for (std::size_t j = i + 1; j < groups.size(); ++j) {
       if (groups[i].size() < kLeastPiece || groups[j].size() < kLeastPiece) continue;
-      if (!piecesOfOneBar(extentOf(im, groups[i]), extentOf(im, groups[j]), im.cell)) continue;
+      if (!piecesOfOneBar(extents[i], extents[j], im.cell)) continue;
       groups[i].insert(groups[i].end(), groups[j].begin(), groups[j].end());
+      Region& r = extents[i];
+      const Region& q = extents[j];
+      r = {std::min(r.s0, q.s0), std::max(r.s1, q.s1), std::min(r.t0, q.t0), std::max(r.t1, q.t1)};
       groups.erase(groups.begin() + long(j));
+      extents.erase(extents.begin() + long(j));
       j = i;  // the joined piece may now reach others
     }
   return groups;
