@@ -38,6 +38,7 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
   sub.add_option("--voxel", p.voxel, "Resolution in metres: model reduction voxel, unit of the other distances (0: from the data)")->capture_default_str()->group(g);
   sub.add_option("--max-model-points", p.max_model_points, "Automatic voxel: coarsen until the model holds about this many points")->capture_default_str()->group(g);
   sub.add_option("--normal-neighbours", p.normal_neighbours, "Neighbours for normals and curvature")->capture_default_str()->group(g);
+  sub.add_option("--surface-projection", p.surface_projection_passes, "Passes moving each reduced point onto its neighbours' plane (thins noisy surfaces; 0: none)")->check(CLI::NonNegativeNumber)->capture_default_str()->group(g);
   sub.add_option("--data-points", p.data_points, "Source points driving the iteration (feature points plus an even subset)")->capture_default_str()->group(g);
   sub.add_option("--feature-stddev", p.feature_stddev, "d_F: feature points have curvature above mean + d_F sigma")->capture_default_str()->group(g);
   sub.add_option("--color-weight", p.color_weight_in_voxels, "nD: voxels per CIELAB unit")->capture_default_str()->group(g);

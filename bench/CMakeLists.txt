@@ -11,7 +11,7 @@ target_link_libraries(bench_rmls PRIVATE kitchenmap_resampling kitchenmap_simula
 
 add_executable(bench_registration bench_registration.cpp)
 target_compile_definitions(bench_registration PRIVATE KITCHENMAP_SHARED_DATA="${KITCHENMAP_SHARED_DATA}")
-target_link_libraries(bench_registration PRIVATE kitchenmap_registration kitchenmap_ground_truth pcl_registration
+target_link_libraries(bench_registration PRIVATE kitchenmap_registration kitchenmap_simulation kitchenmap_ground_truth pcl_registration
   pcl_features pcl_filters pcl_kdtree pcl_search)
 
 add_executable(bench_merge bench_merge.cpp)

@@ -11,9 +11,15 @@
 //         overlap); success = rotation error < 1 degree and translation error < 5 mm.
 // colour: the dominant plane of frag_115.ply flattened onto its fit (a flat textured surface),
 //         two crops (~60% overlap), in-plane starts: nD (with colour) against 3D search.
+// steps:  noisy camera views of simulated kitchens (448 x 336, 8 views, seeds 1-3; range noise
+//         sigma 17 mm at 2.5 m), each view registered onto the one and the two before it from the
+//         true step: how far the registration walks away from the truth. RnDICP with and without
+//         its surface projection against PCL's IterativeClosestPointWithNormals on the same
+//         voxel-reduced clouds (normals from 15 neighbours, max correspondence distance 5 voxels).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,13 +33,15 @@
 #include "bench/usage.h"
 #include "core/cloud_io.h"
 #include "core/random.h"
+#include "core/session.h"
 #include "core/weighted_ransac.h"
 #include "registration/registration.h"
+#include "simulation/simulated_session.h"
 #include "tests/support/ground_truth.h"
 
 namespace {
 constexpr const char* kUsage =
-    "build/bench/bench_registration [--section bunny|basin|colour|all] [--starts N] [--threads N]\n"
+    "build/bench/bench_registration [--section bunny|basin|colour|steps|all] [--starts N] [--threads N]\n"
     "                               [--color-weight VOXELS_PER_CIELAB_UNIT] [--ours-only 1]\n"
     "                               [--basin-data bunny|fragment|both] [--pcl-voxel-factor F]\n";
 
@@ -286,6 +294,89 @@ void colourSection(int starts, const RegistrationParams& base) {
     }
 }
 
+// A registration of one step: source, target and the true source -> target.
+struct Step {
+  CloudData source, target;
+  Eigen::Matrix4d truth;
+};
+
+std::vector<Step> simulatedSteps(std::uint64_t seed, const std::string& dir) {
+  sim::SimulationParams sim;
+  sim.sensor.columns = 448;
+  sim.sensor.rows = 336;
+  sim.views = 8;
+  sim.seed = seed;
+  sim::simulateSession(sim, dir);
+  const Session session = readSession(dir);
+  std::vector<CloudData> scans;
+  for (const ScanEntry& e : session.scans) scans.push_back(loadScan(e).data);
+  std::vector<Step> steps;
+  for (std::size_t back = 1; back <= 2; ++back)
+    for (std::size_t i = back; i < scans.size(); ++i) {
+      const std::size_t j = i - back;
+      steps.push_back({scans[i], scans[j], (session.scans[j].sensor_pose->inverse() * *session.scans[i].sensor_pose).matrix()});
+    }
+  return steps;
+}
+
+struct StepErrors {
+  double rotation = 0, translation = 0, worst_translation = 0, seconds = 0;
+  std::size_t count = 0;
+  void add(const Eigen::Matrix4d& estimate, const Eigen::Matrix4d& truth_t, double s) {
+    const double t = truth::translationError(estimate, truth_t);
+    rotation += truth::rotationErrorDegrees(estimate, truth_t);
+    translation += t;
+    worst_translation = std::max(worst_translation, t);
+    seconds += s;
+    ++count;
+  }
+};
+
+void printStepErrors(const char* name, const StepErrors& e, double reference_seconds) {
+  const double n = double(std::max<std::size_t>(1, e.count));
+  std::printf("  %-34s rotation mean %.3f deg  translation mean %.1f max %.1f mm  %.2f s/step  time ratio to PCL %.2f\n", name,
+              e.rotation / n, 1000 * e.translation / n, 1000 * e.worst_translation, e.seconds / n, e.seconds / reference_seconds);
+}
+
+void stepsSection(const RegistrationParams& base) {
+  const std::string root = (std::filesystem::temp_directory_path() / "kitchenmap_bench_registration").string();
+  StepErrors thinned, noisy, pcl_icp;
+  RegistrationParams without = base;
+  without.surface_projection_passes = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const Step& step : simulatedSteps(seed, root + "/" + std::to_string(seed))) {
+      RegistrationResult r;
+      double s = bench::secondsOf([&] { r = registerClouds(step.source, step.target, base, step.truth); });
+      thinned.add(r.transform, step.truth, s);
+      s = bench::secondsOf([&] { r = registerClouds(step.source, step.target, without, step.truth); });
+      noisy.add(r.transform, step.truth, s);
+      const double voxel = chooseVoxel(step.target, base);
+      Eigen::Matrix4d theirs;
+      s = bench::secondsOf([&] {
+        const Cloud::Ptr source = withPclNormals(*pclVoxel(removeOutliers(step.source, base).cloud, voxel), base.threads);
+        const Cloud::Ptr target = withPclNormals(*pclVoxel(removeOutliers(step.target, base).cloud, voxel), base.threads);
+        pcl::IterativeClosestPointWithNormals<Point, Point> icp;
+        icp.setInputSource(source);
+        icp.setInputTarget(target);
+        icp.setMaxCorrespondenceDistance(5 * voxel);
+        icp.setMaximumIterations(100);
+        icp.setTransformationEpsilon(1e-10);
+        Cloud aligned;
+        icp.align(aligned, step.truth.cast<float>());
+        theirs = icp.getFinalTransformation().cast<double>();
+      });
+      pcl_icp.add(theirs, step.truth, s);
+    }
+    std::fflush(stdout);
+  }
+  std::filesystem::remove_all(root);
+  std::printf("steps of simulated camera rows (448 x 336, 8 views, seeds 1-3), %zu registrations from the true step, %d threads\n",
+              thinned.count, base.threads);
+  printStepErrors("RnDICP (surfaces projected)", thinned, pcl_icp.seconds);
+  printStepErrors("RnDICP (--surface-projection 0)", noisy, pcl_icp.seconds);
+  printStepErrors("PCL ICP with normals", pcl_icp, pcl_icp.seconds);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -307,5 +398,6 @@ int main(int argc, char** argv) {
   if (section == "all" || section == "bunny") bunnySection(base);
   if (section == "all" || section == "colour") colourSection(starts, base);
   if (section == "all" || section == "basin") basinSection(starts, base, basin);
+  if (section == "all" || section == "steps") stepsSection(base);
   return 0;
 }

@@ -18,6 +18,7 @@ add_library(kitchenmap_core
   parallel.cpp
   pca_alignment.cpp
   pcd_io.cpp
+  plane_projection.cpp
   ply_format.cpp
   ply_io.cpp
   polygon.cpp

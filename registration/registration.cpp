@@ -8,6 +8,7 @@
 #include "core/features.h"
 #include "core/knn.h"
 #include "core/normals.h"
+#include "core/plane_projection.h"
 #include "core/pca_alignment.h"
 #include "core/voxel_reduction.h"
 
@@ -273,6 +274,11 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   normals.viewpoint = viewpoint;
   normals.threads = params.threads;
   estimateNormals(prepared->points, normals);
+  PlaneProjectionParams thinning;
+  thinning.neighbours = params.normal_neighbours;
+  thinning.passes = params.surface_projection_passes;
+  thinning.threads = params.threads;
+  projectOntoLocalPlanes(prepared->points, thinning);
   prepared->index = std::make_unique<KnnIndex>(prepared->points, params.threads);
   if (params.reject_border_matches) {
     BoundaryParams border;

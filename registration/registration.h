@@ -1,8 +1,8 @@
 #pragma once
 // Pairwise registration as the paper's steps 1-6: outlier removal, initial guess (given, or PCA,
-// or feature-based global alignment), normals and curvature, model reduction by voxel clusters,
-// selection of the source's feature points plus an even subset, then RnDICP. Every policy is
-// chosen by name in RegistrationParams.
+// or feature-based global alignment), normals and curvature, model reduction by voxel clusters
+// (then thinned onto their local planes), selection of the source's feature points plus an even
+// subset, then RnDICP. Every policy is chosen by name in RegistrationParams.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,6 +37,13 @@ struct RegistrationParams {
   std::size_t max_model_points = 20000;  // ... or larger, so that the model has about this many
   // Step 3.
   int normal_neighbours = 15;
+  // Then each reduced point is moved onto the plane of its normal_neighbours (this many passes,
+  // core/plane_projection.h). Range noise makes a surface as thick as the voxel; nearest
+  // neighbours within two such bands hold on to each other wherever the bands overlap, so ICP
+  // barely pulls them together and stops centimetres off, far along the sensors' rays
+  // (docs/benchmarks.md, registration). The normals and curvature stay those of the points as
+  // reduced.
+  int surface_projection_passes = 3;
   // Step 5: feature points (curvature above mu + d_F sigma) plus an even subset.
   double feature_stddev = 1.0;         // d_F
   std::size_t data_points = 3000;      // about this many source points drive the iteration

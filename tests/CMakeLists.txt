@@ -18,6 +18,7 @@ add_executable(test_core
   core/test_normals.cpp
   core/test_outlier_removal.cpp
   core/test_pca_alignment.cpp
+  core/test_plane_projection.cpp
   core/test_session.cpp
   core/test_statistics.cpp
   core/test_voxel_reduction.cpp

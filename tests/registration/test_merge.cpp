@@ -235,24 +235,50 @@ TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   }
 }
 
-TEST(Merge, MatchesOntoTheBorderOfAViewDoNotShortenTheStepToTheNext) {
-  // Scan 1 sees the row beyond the end of scan 0's view. Matched to the points along that end,
-  // those parts pull it back towards scan 0 by 26 mm although it starts at the true pose; with
-  // the matches onto border points dropped it stays within 1.3 mm.
-  test::ScratchDir dir;
+// Two neighbouring camera views of a simulated row and the true step between them.
+struct NeighbourViews {
+  CloudData source, target;
+  Eigen::Matrix4d step;
+};
+
+NeighbourViews neighbourViews(test::ScratchDir& dir) {
   simulateViews(dir, 320, 240, false, {}, 8, 2);
   const Session session = readSession(dir.path());
   const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
-  const Eigen::Matrix4d step = (poseFromJson(truth["scans"][0]["pose"], "truth").inverse() *
-                                poseFromJson(truth["scans"][1]["pose"], "truth")).matrix();
-  const CloudData target = loadScan(session.scans[0]).data, source = loadScan(session.scans[1]).data;
+  return {loadScan(session.scans[1]).data, loadScan(session.scans[0]).data,
+          (poseFromJson(truth["scans"][0]["pose"], "truth").inverse() * poseFromJson(truth["scans"][1]["pose"], "truth")).matrix()};
+}
+
+TEST(Merge, MatchesOntoTheBorderOfAViewDoNotShortenTheStepToTheNext) {
+  // Scan 1 sees the row beyond the end of scan 0's view. On the surfaces as the noise left them
+  // (no projection), matched to the points along that end, those parts pull it back towards
+  // scan 0 by 18 mm although it starts at the true pose; with the matches onto border points
+  // dropped it stays within a few millimetres.
+  test::ScratchDir dir;
+  const NeighbourViews views = neighbourViews(dir);
   RegistrationParams params;
-  const RegistrationResult kept = registerClouds(source, target, params, step);
+  params.surface_projection_passes = 0;
+  const RegistrationResult kept = registerClouds(views.source, views.target, params, views.step);
   params.reject_border_matches = true;
-  const RegistrationResult dropped = registerClouds(source, target, params, step);
+  const RegistrationResult dropped = registerClouds(views.source, views.target, params, views.step);
   EXPECT_EQ(dropped.status, RegistrationStatus::Ok);
-  EXPECT_LT(truth::translationError(dropped.transform, step), 0.01);
-  EXPECT_LT(truth::translationError(dropped.transform, step), 0.5 * truth::translationError(kept.transform, step));
+  EXPECT_LT(truth::translationError(dropped.transform, views.step), 0.01);
+  EXPECT_LT(truth::translationError(dropped.transform, views.step), 0.5 * truth::translationError(kept.transform, views.step));
+}
+
+TEST(Merge, SurfacesThinnedOntoTheirPlanesHoldTheStepToTheNext) {
+  // The same two views, border matches kept: with the reduced points projected onto their
+  // neighbours' planes (the default) the registration stays within 1.5 mm of the true step
+  // where it slides 18 mm without.
+  test::ScratchDir dir;
+  const NeighbourViews views = neighbourViews(dir);
+  RegistrationParams params;
+  const RegistrationResult thinned = registerClouds(views.source, views.target, params, views.step);
+  params.surface_projection_passes = 0;
+  const RegistrationResult noisy = registerClouds(views.source, views.target, params, views.step);
+  EXPECT_EQ(thinned.status, RegistrationStatus::Ok);
+  EXPECT_LT(truth::translationError(thinned.transform, views.step), 0.002);
+  EXPECT_LT(truth::translationError(thinned.transform, views.step), 0.2 * truth::translationError(noisy.transform, views.step));
 }
 
 TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {
