@@ -11,8 +11,6 @@
 namespace kitchenmap {
 namespace {
 
-bool hasNormal(const Point& p) { return std::isfinite(p.normal_x) && std::isfinite(p.normal_y) && std::isfinite(p.normal_z); }
-
 // Every point's k nearest neighbours, in index order (the search hands them over in an order that
 // depends on the threads' shares, and the sums over them must not). The neighbourhoods are found
 // once: a pass moves points by a fraction of their spacing, which changes them little.
@@ -32,7 +30,8 @@ void projectOnce(const Cloud& from, Cloud& to, const std::vector<std::vector<std
 #pragma omp parallel for num_threads(threadCount(threads)) schedule(static)
   for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(from.size()); ++k) {
     const std::size_t i = std::size_t(k);
-    if (!hasNormal(from[i]) || neighbours[i].empty()) continue;
+    // estimateNormals leaves a whole normal NaN where it has none.
+    if (!std::isfinite(from[i].normal_x) || neighbours[i].empty()) continue;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (std::uint32_t j : neighbours[i]) centroid += from[j].getVector3fMap().cast<double>();
     centroid /= double(neighbours[i].size());
