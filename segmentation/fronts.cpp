@@ -72,6 +72,7 @@ struct PlaneImage {
   std::vector<double> front_offset;                // ... and the sum of their offsets from the plane
   std::vector<int> beyond;                         // points from the handle depth out to twice it
   std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
+  std::vector<std::pair<int, Eigen::Vector3f>> surface_colours;  // (cell, rgb) of each point counted in `on`
 
   int index(int s, int t) const { return t * width + s; }
   bool inside(int s, int t) const { return s >= 0 && t >= 0 && s < width && t < height; }
@@ -132,7 +133,10 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
     // A point on the plane's surface faces the way the plane does (floor and counter-top points
     // that touch the plane do not).
     const Eigen::Vector3d n = normalOf(cloud, i);
-    if (off <= im.band && !(n.allFinite() && std::abs(n.dot(im.normal)) < std::cos(45 * M_PI / 180))) ++im.on[c];
+    if (off <= im.band && !(n.allFinite() && std::abs(n.dot(im.normal)) < std::cos(45 * M_PI / 180))) {
+      ++im.on[c];
+      im.surface_colours.push_back({c, cloud[i].getRGBVector3i().cast<float>()});
+    }
   }
   return im;
 }
@@ -386,6 +390,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
 
 struct EdgeEvidence {
   std::vector<bool> border, gap, edge;  // per cell; edge = border or gap
+  std::vector<int> off_colour;          // per cell: points on the plane unlike the front around them in colour
 };
 
 // Image rows [first, last] (t in cells).
@@ -480,18 +485,62 @@ std::vector<bool> gapCells(const PlaneImage& im, const std::vector<bool>& occupi
   return gap;
 }
 
+// Per cell with points on the plane, the median colour (channel by channel) of the mean colours
+// of the 7 x 7 cells around it: the colour of the front there, which a gap one cell wide or a
+// handle's few cells do not move.
+std::vector<Eigen::Vector3f> localColours(const PlaneImage& im) {
+  std::vector<Eigen::Vector3f> mean(im.on.size(), Eigen::Vector3f::Zero());
+  for (const auto& [c, rgb] : im.surface_colours) mean[c] += rgb / float(im.on[c]);
+  std::vector<Eigen::Vector3f> local(im.on.size(), Eigen::Vector3f::Zero());
+  std::array<std::vector<float>, 3> channels;
+  for (int t = 0; t < im.height; ++t)
+    for (int s = 0; s < im.width; ++s) {
+      if (!im.on[im.index(s, t)]) continue;
+      for (auto& v : channels) v.clear();
+      for (int dt = -3; dt <= 3; ++dt)
+        for (int ds = -3; ds <= 3; ++ds)
+          if (im.inside(s + ds, t + dt) && im.on[im.index(s + ds, t + dt)])
+            for (int k = 0; k < 3; ++k) channels[k].push_back(mean[im.index(s + ds, t + dt)][k]);
+      for (int k = 0; k < 3; ++k) local[im.index(s, t)][k] = median(channels[k]);
+    }
+  return local;
+}
+
+// Per cell, the points on the plane that differ in colour from the front around them: farther
+// from the local colour than 30 (of 255) and five spreads of all points' distances (the front's
+// texture and the camera's colour noise). Through a gap a few millimetres wide a sensor sees the
+// carcass edge or the shadow behind it, which a camera's range noise hides from the depth test.
+// Handles and the cells around them (`shadow`) differ by design and count none; a colourless
+// cloud has none.
+std::vector<int> offColourCounts(const PlaneImage& im, const std::vector<bool>& shadow) {
+  constexpr float kLeastDistance = 30;
+  const std::vector<Eigen::Vector3f> local = localColours(im);
+  std::vector<float> distances;
+  distances.reserve(im.surface_colours.size());
+  for (const auto& [c, rgb] : im.surface_colours) distances.push_back((rgb - local[c]).norm());
+  std::vector<int> counts(im.on.size(), 0);
+  if (distances.empty()) return counts;
+  const double least = std::max(double(kLeastDistance), 5 * robustSigma(distances));
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    const int c = im.surface_colours[i].first;
+    counts[c] += !shadow[c] && distances[i] > least;
+  }
+  return counts;
+}
+
 // Edge points: the border of the occupied cells (except around handles, whose shadow is no
-// edge) and the gap cells.
+// edge) and the gap cells; and the points unlike the front in colour.
 EdgeEvidence edgeEvidence(const PlaneImage& im, const std::vector<bool>& occupied, const std::vector<ImageHandle>& handles) {
   EdgeEvidence e;
   e.border.assign(occupied.size(), false);
-  e.gap = gapCells(im, occupied);
   e.edge.assign(occupied.size(), false);
   std::vector<bool> shadow(occupied.size(), false);
   for (const ImageHandle& h : handles)
     for (int t = int(h.extent.t0) - 3; t < int(h.extent.t1) + 3; ++t)
       for (int s = int(h.extent.s0) - 3; s < int(h.extent.s1) + 3; ++s)
         if (im.inside(s, t)) shadow[im.index(s, t)] = true;
+  e.gap = gapCells(im, occupied);
+  e.off_colour = offColourCounts(im, shadow);
   for (int t = 0; t < im.height; ++t)
     for (int s = 0; s < im.width; ++s) {
       const int c = im.index(s, t);
@@ -543,10 +592,6 @@ std::vector<AxisLine> axisLines(const std::vector<LineFamily>& families, const E
   return out;
 }
 
-struct Cuts {
-  std::vector<AxisLine> vertical, horizontal;  // positions in s, in t
-};
-
 // The share of a side's cells (the cells along its border row or column, one cell either side
 // of it) that hold an edge point (or a gap). Sides in order bottom, right, top, left.
 double sideSupport(const std::vector<bool>& flag, const PlaneImage& im, double from, double to, double at, bool vertical) {
@@ -597,9 +642,11 @@ struct Leaf {
 // handles tell the layout: a drawer carries its handle in the middle of its width, a door near
 // its free edge, and a handle never spans two fronts. The columns are chosen by dynamic
 // programming over the cut positions: each handle scores how well it fits its column, each cut
-// how much gap or line evidence runs along it.
+// how much gap evidence runs along it.
 class Layout {
   static constexpr double kLeastPart = 0.03;      // metres
+  static constexpr double kGapBlock = 0.05;       // metres: the blocks of rows a gap is looked for in ...
+  static constexpr double kChance = 0.01;         // ... and how rarely chance may show it in as many of them
   static constexpr double kUnexplained = 16;      // cost of a handle that fits neither way (squared tolerances)
   static constexpr double kEmptyColumn = 2;       // cost of a column without a handle
   static constexpr double kCut = 1;               // cost of a cut (fewer fronts, stacked, explain alike) ...
@@ -608,9 +655,9 @@ class Layout {
                                                   // layouts the handles explain alike, the more even one
 
  public:
-  Layout(const PlaneImage& im, const Cuts& cuts, const std::vector<bool>& occupied, const std::vector<bool>& gap,
-         const std::vector<ImageHandle>& handles, const FrontParams& p)
-      : im_(im), cuts_(cuts), occupied_(occupied), gap_(gap), handles_(handles), p_(p) {}
+  Layout(const PlaneImage& im, const std::vector<AxisLine>& horizontal, const std::vector<bool>& occupied,
+         const EdgeEvidence& edges, const std::vector<ImageHandle>& handles, const FrontParams& p)
+      : im_(im), horizontal_(horizontal), occupied_(occupied), edges_(edges), handles_(handles), p_(p) {}
 
   std::vector<Leaf> leaves(const Region& r) const {
     std::vector<Leaf> out;
@@ -667,16 +714,46 @@ class Layout {
     return cost;
   }
 
-  // The evidence for a vertical cut at s over the rows of r: the gap cells along it, or the
-  // coverage of a detected line there that has the plane on both sides (the ragged edge of what
-  // the sensor saw is no border between fronts).
-  double cutEvidence(const Region& r, double s) const {
-    double evidence = sideSupport(gap_, im_, r.t0, r.t1, s, true);
-    const double strip = kLeastPart / p_.cell;
-    const double left = fillOf(occupied_, im_, {s - strip, s, r.t0, r.t1}), right = fillOf(occupied_, im_, {s, s + strip, r.t0, r.t1});
-    if (std::min(left, right) < 0.5 * std::max(left, right)) return evidence;
-    for (const AxisLine& l : cuts_.vertical)
-      if (std::abs(l.position - s) <= 1.5) evidence = std::max(evidence, l.coverage(r.t0, r.t1, p_.cell));
+  // Of the blocks of rows (kGapBlock tall) over r, how many the two cell columns beside a cut at
+  // s hold points in, and how many of those show a gap: a gap cell, or a point unlike the fronts
+  // in colour.
+  std::pair<int, int> gapBlocks(const Region& r, int s) const {
+    const int rows = std::max(1, int(std::lround(kGapBlock / p_.cell)));
+    int seen = 0, shown = 0;
+    for (int t0 = int(r.t0); t0 < int(r.t1); t0 += rows) {
+      int points = 0, gap = 0;
+      for (int t = t0; t < std::min(t0 + rows, int(r.t1)); ++t)
+        for (int c : {im_.index(s - 1, t), im_.index(s, t)}) points += im_.on[c], gap += edges_.off_colour[c] + int(edges_.gap[c]);
+      seen += points > 0, shown += gap > 0;
+    }
+    return {seen, shown};
+  }
+
+  // The evidence for a vertical cut at each s in [r.s0, r.s1] over the rows of r. A gap between
+  // fronts shows a point here and there all along its length - behind the plane or unlike the
+  // fronts in colour (the carcass edge, a shadow) - where a handle's rim or a stain clusters in
+  // one place and noise scatters everywhere. So the evidence at s is the share of the blocks
+  // that show a gap there, less the share typical of the region (the median over all s, which
+  // scattered noise sets), scaled to what is left up to 1 - where chance at the typical share
+  // would rarely show as many; or the share of the cells along s that are gap cells, where more.
+  // (A line fitted through sparse gap cells, which the horizontal cuts use, ran the full height
+  // of registered rows through scattered noise and drew columns where there were none.)
+  std::vector<double> cutEvidence(const Region& r) const {
+    const int n = int(r.width());
+    std::vector<std::pair<int, int>> blocks(n + 1, {0, 0});
+    std::vector<double> shares;
+    for (int i = 1; i < n; ++i) {
+      blocks[i] = gapBlocks(r, int(r.s0) + i);
+      shares.push_back(blocks[i].first ? double(blocks[i].second) / blocks[i].first : 0);
+    }
+    const double typical = shares.empty() ? 0 : median(shares);
+    std::vector<double> evidence(n + 1, 0);
+    for (int i = 1; i < n; ++i) {
+      const auto [seen, shown] = blocks[i];
+      const bool beyond_chance = seen > 0 && typical < 1 && binomialTail(shown, seen, typical) < kChance;
+      const double above_typical = beyond_chance ? (double(shown) / seen - typical) / (1 - typical) : 0;
+      evidence[i] = std::max(above_typical, sideSupport(edges_.gap, im_, r.t0, r.t1, r.s0 + i, true));
+    }
     return evidence;
   }
 
@@ -686,7 +763,8 @@ class Layout {
     std::vector<double> best(n + 1, INFINITY);
     std::vector<int> from(n + 1, -1);
     std::vector<double> cut(n, 0);
-    for (int i = 1; i < n; ++i) cut[i] = kCut - kEvidence * cutEvidence(r, r.s0 + i);
+    const std::vector<double> evidence = cutEvidence(r);
+    for (int i = 1; i < n; ++i) cut[i] = kCut - kEvidence * evidence[i];
     // The row may begin and end up to a margin inside what was seen: the ends of a row show
     // a panel's edge and mixed returns a centimetre or two beyond the outer fronts. Leaving out
     // the whole margin costs as much as a cut.
@@ -728,7 +806,7 @@ class Layout {
     const double least = kLeastPart / p_.cell;
     double best = p_.min_side_support;
     bool found = false;
-    for (const AxisLine& l : cuts_.horizontal) {
+    for (const AxisLine& l : horizontal_) {
       if (l.position < r.t0 + least || l.position > r.t1 - least) continue;
       const double c = l.coverage(r.s0, r.s1, p_.cell);
       Region below = r, above = r;
@@ -762,9 +840,9 @@ class Layout {
   }
 
   const PlaneImage& im_;
-  const Cuts& cuts_;
+  const std::vector<AxisLine>& horizontal_;  // lines across the piece, positions in t
   const std::vector<bool>& occupied_;
-  const std::vector<bool>& gap_;
+  const EdgeEvidence& edges_;
   const std::vector<ImageHandle>& handles_;
   const FrontParams& p_;
 };
@@ -833,9 +911,8 @@ std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& p
   const std::vector<Segment2> gap_segments = segmentsOf(im, edges.gap, p.gap_lines);
   segments.insert(segments.end(), gap_segments.begin(), gap_segments.end());
   const std::vector<LineFamily> families = groupIntoLines(segments, p.lines);
-  const Cuts cuts{axisLines(families, Eigen::Vector2d::UnitY(), p.lines.direction_tolerance_deg, p.cell),
-                  axisLines(families, Eigen::Vector2d::UnitX(), p.lines.direction_tolerance_deg, p.cell)};
-  const std::vector<Leaf> leaves = Layout(im, cuts, occupied, edges.gap, handles, p).leaves(occupiedBounds(occupied, im));
+  const std::vector<AxisLine> horizontal = axisLines(families, Eigen::Vector2d::UnitX(), p.lines.direction_tolerance_deg, p.cell);
+  const std::vector<Leaf> leaves = Layout(im, horizontal, occupied, edges, handles, p).leaves(occupiedBounds(occupied, im));
   const auto sized = [&](const Region& r) {
     return r.width() * p.cell >= p.min_width && r.width() * p.cell <= p.max_width && r.height() * p.cell >= p.min_height &&
            r.height() * p.cell <= p.max_height && seenFillOf(occupied, im, r) >= p.min_fill &&

@@ -1,14 +1,15 @@
 #pragma once
 // Cupboard and drawer fronts (Rusu et al., section IV-B) on vertical planes of a registered model.
 // For every vertical plane piece, the model is read as an image of the plane: points on it, points
-// behind it (the gaps between fronts, which open onto the carcass) and points standing proud
+// behind it (the gaps between fronts, which open onto the carcass), points on it unlike the
+// fronts in colour (the carcass edge or a shadow seen through a gap) and points standing proud
 // (handles). Edge points - the piece's border and the gap cells - give WRANSAC line segments,
-// joined into vertical and horizontal lines. The piece is then laid out as columns side by side,
-// each a stack of fronts: most gaps between fronts are invisible, so the columns are chosen (by
-// dynamic programming) where the handles fit them best - a drawer's handle in the middle of its
-// width, a door's near its free edge, one front per handle at a height - and where vertical
-// lines run; a column is cut along its well-supported horizontal lines and between its stacked
-// handles. Parts within the size limits that carry a handle, or a gap along a side, are the
+// joined into horizontal lines. The piece is then laid out as columns side by side, each a stack
+// of fronts: most gaps between fronts are invisible, so the columns are chosen (by dynamic
+// programming) where the handles fit them best - a drawer's handle in the middle of its width, a
+// door's near its free edge, one front per handle at a height - and where a gap shows here and
+// there all along a column's height; a column is cut along its well-supported horizontal lines
+// and between its stacked handles. Parts within the size limits that carry a handle, or a gap along a side, are the
 // fronts; a class (door or drawer) follows from their shape and handle.
 #include <array>
 #include <cstdint>

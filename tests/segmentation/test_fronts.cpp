@@ -117,6 +117,37 @@ TEST(Fronts, ABarSeenInTwoPiecesIsOneHandle) {
   EXPECT_NEAR(fronts[4].handle->position.x(), 1.0, 0.01);
 }
 
+// Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
+// row's ends at different heights. Handles alone read them as one 0.8 m column of two stacked
+// fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor sees
+// the carcass edge through the 3 mm gap between the doors: the odd point along it there, lighter
+// than the fronts (whose colour is noisy), which parts them.
+Cloud twoDoorsWithTheirGapSeenInColour(double gap_sighting_share) {
+  const auto box = [](double x0, double z0, double x1, double z1) {
+    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
+  };
+  Cloud cloud = frontRowWithHandles({box(0.03, 0.48, 0.05, 0.62), box(0.75, 0.68, 0.77, 0.82)}, 0.8);
+  Random random(3, 0);
+  for (Point& q : cloud) {
+    const bool through_gap = std::abs(q.x - 0.4f) < 0.003f && q.y == 0.0f && random.uniform() < gap_sighting_share;
+    const Eigen::Vector3d base = through_gap ? Eigen::Vector3d(235, 232, 225) : Eigen::Vector3d(120, 150, 185);
+    const Eigen::Vector3d rgb = base + 6 * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());  // the camera's colour noise
+    q.r = std::uint8_t(rgb.x()), q.g = std::uint8_t(rgb.y()), q.b = std::uint8_t(rgb.z());
+  }
+  return cloud;
+}
+
+TEST(Fronts, TheCarcassSeenInColourThroughAGapPartsFrontsTheHandlesLeaveTogether) {
+  const std::vector<DetectedFront> apart = frontsOfRow(twoDoorsWithTheirGapSeenInColour(0.25));
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(apart, {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86}}));
+  EXPECT_EQ(apart[0].cls, "cabinet");
+  EXPECT_EQ(apart[1].cls, "cabinet");
+  // Without the sightings the same row is one column, cut between the bars.
+  const std::vector<DetectedFront> together = frontsOfRow(twoDoorsWithTheirGapSeenInColour(0.0));
+  ASSERT_FALSE(together.empty());
+  for (const DetectedFront& f : together) EXPECT_GT(f.width(), 0.75);
+}
+
 // How a range camera sees a base-unit row facing -y: the spacing of its points, and the knobs.
 struct CameraRow {
   double spacing = 0.0025;       // metres: 16 points a square centimetre, seen from about 1.5 m
