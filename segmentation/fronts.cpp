@@ -206,6 +206,22 @@ double onShareAround(const PlaneImage& im, const Region& r, int width) {
   return total ? double(on) / total : 0;
 }
 
+// The least share, over the four sides of `r`, of the cells in the strip `width` cells wide along
+// that side that hold points on the plane.
+double onShareOnEachSide(const PlaneImage& im, const Region& r, int width) {
+  const int s0 = int(r.s0), s1 = int(r.s1), t0 = int(r.t0), t1 = int(r.t1);
+  const std::array<std::array<int, 4>, 4> strips = {{{s0 - width, s0, t0, t1}, {s1, s1 + width, t0, t1},
+                                                     {s0, s1, t0 - width, t0}, {s0, s1, t1, t1 + width}}};
+  double least = 1;
+  for (const auto& [a, b, c, d] : strips) {
+    int on = 0, total = 0;
+    for (int t = c; t < d; ++t)
+      for (int s = a; s < b; ++s) ++total, on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
+    if (total) least = std::min(least, double(on) / total);
+  }
+  return least;
+}
+
 // Per cell, the points from the plane's back up to the handle depth: how many, and the sum of
 // their offsets from the plane.
 struct OffsetField {
@@ -359,11 +375,13 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
     const bool at_border = r.s0 <= 1 || r.t0 <= 1 || r.s1 >= im.width - 1 || r.t1 >= im.height - 1;
     if (group.size() < 5 || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5) continue;
     // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
-    // And it stands on a front: the plane shows all round it. Both as far as the sampling
+    // And it stands on a front: the plane shows all round it, and on each of its four sides (a
+    // handle sits inside its front's edges; the edge of a panel standing in front of the plane,
+    // or a patch of one, shows the plane on three sides at most). Both as far as the sampling
     // around it (sparse on a wall cabinet seen from below) lets cells hold points.
     const double sampled = onShareAround(im, r, 10);
     if (group.size() < kHandleSolidity * sampled * r.width() * r.height()) continue;
-    if (onShareAround(im, r, 2) < 0.6 * sampled) continue;
+    if (onShareAround(im, r, 2) < 0.6 * sampled || onShareOnEachSide(im, r, 2) < 0.5 * sampled) continue;
     // And it is small: nothing stands farther out in front of it (as a shelf board or a bottle
     // in front of a wall would).
     int near = 0, far = 0;

@@ -117,6 +117,27 @@ TEST(Fronts, ABarSeenInTwoPiecesIsOneHandle) {
   EXPECT_NEAR(fronts[4].handle->position.x(), 1.0, 0.01);
 }
 
+TEST(Fronts, APanelsEdgeStandingInFrontOfTheRowIsNoHandle) {
+  // The row of the tests above, and in front of its second door the edge of a panel 3 cm out
+  // (2 cm wide, 25 cm tall) that hides the door for 4 cm beside it: proud cells with the plane on
+  // three sides only. Read as a handle it would be a second bar on that door.
+  const auto box = [](double x0, double z0, double x1, double z1) {
+    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
+  };
+  Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
+                                     box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
+                                     box(0.94, 0.34, 1.06, 0.36), box(0.60, 0.15, 0.62, 0.40)});
+  const Eigen::AlignedBox2d hidden = box(0.62, 0.15, 0.66, 0.40);
+  for (auto it = cloud.begin(); it != cloud.end();)
+    it = it->y == 0.0f && hidden.contains(Eigen::Vector2d(it->x, it->z)) ? cloud.erase(it) : it + 1;
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
+  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
+                                                       {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
+  ASSERT_TRUE(fronts[1].handle.has_value());
+  EXPECT_NEAR(fronts[1].handle->position.x(), 0.44, 0.01);
+}
+
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
 // row's ends at different heights. Handles alone read them as one 0.8 m column of two stacked
 // fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor sees
