@@ -193,17 +193,21 @@ std::vector<bool> dilated(const PlaneImage& im, const std::vector<bool>& flag) {
   return out;
 }
 
+// Of the cells [s0, s1) x [t0, t1) (inside the image or not), how many hold points on the plane,
+// and how many there are.
+std::pair<int, int> cellsOnPlane(const PlaneImage& im, int s0, int s1, int t0, int t1) {
+  int on = 0, total = 0;
+  for (int t = t0; t < t1; ++t)
+    for (int s = s0; s < s1; ++s) ++total, on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
+  return {on, total};
+}
+
 // The share of the cells in the ring `width` cells wide around `r` that hold points on the plane.
 double onShareAround(const PlaneImage& im, const Region& r, int width) {
-  int on = 0, total = 0;
-  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
-    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s) {
-      const bool ring = s < int(r.s0) || s >= int(r.s1) || t < int(r.t0) || t >= int(r.t1);
-      if (!ring) continue;
-      ++total;
-      on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
-    }
-  return total ? double(on) / total : 0;
+  const int s0 = int(r.s0), s1 = int(r.s1), t0 = int(r.t0), t1 = int(r.t1);
+  const auto [outer_on, outer] = cellsOnPlane(im, s0 - width, s1 + width, t0 - width, t1 + width);
+  const auto [inner_on, inner] = cellsOnPlane(im, s0, s1, t0, t1);
+  return outer > inner ? double(outer_on - inner_on) / (outer - inner) : 0;
 }
 
 // The least share, over the four sides of `r`, of the cells in the strip `width` cells wide along
@@ -214,9 +218,7 @@ double onShareOnEachSide(const PlaneImage& im, const Region& r, int width) {
                                                      {s0, s1, t0 - width, t0}, {s0, s1, t1, t1 + width}}};
   double least = 1;
   for (const auto& [a, b, c, d] : strips) {
-    int on = 0, total = 0;
-    for (int t = c; t < d; ++t)
-      for (int s = a; s < b; ++s) ++total, on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
+    const auto [on, total] = cellsOnPlane(im, a, b, c, d);
     if (total) least = std::min(least, double(on) / total);
   }
   return least;

@@ -9,8 +9,9 @@
 // programming) where the handles fit them best - a drawer's handle in the middle of its width, a
 // door's near its free edge, one front per handle at a height - and where a gap shows here and
 // there all along a column's height; a column is cut along its well-supported horizontal lines
-// and between its stacked handles. Parts within the size limits that carry a handle, or a gap along a side, are the
-// fronts; a class (door or drawer) follows from their shape and handle.
+// and between its stacked handles. Parts within the size limits that carry a handle (or show
+// gaps along two sides beside a handled front) are the fronts; a class (door or drawer) follows
+// from their shape and handle.
 #include <array>
 #include <cstdint>
 #include <optional>

@@ -140,9 +140,9 @@ TEST(Fronts, APanelsEdgeStandingInFrontOfTheRowIsNoHandle) {
 
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
 // row's ends at different heights. Handles alone read them as one 0.8 m column of two stacked
-// fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor sees
-// the carcass edge through the 3 mm gap between the doors: the odd point along it there, lighter
-// than the fronts (whose colour is noisy), which parts them.
+// fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor
+// sees the carcass edge through the 3 mm gap between the doors: the odd point along it there,
+// lighter than the fronts (whose colour is noisy), which parts them.
 Cloud twoDoorsWithTheirGapSeenInColour(double gap_sighting_share) {
   const auto box = [](double x0, double z0, double x1, double z1) {
     return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
@@ -153,7 +153,8 @@ Cloud twoDoorsWithTheirGapSeenInColour(double gap_sighting_share) {
     const bool through_gap = std::abs(q.x - 0.4f) < 0.003f && q.y == 0.0f && random.uniform() < gap_sighting_share;
     const Eigen::Vector3d base = through_gap ? Eigen::Vector3d(235, 232, 225) : Eigen::Vector3d(120, 150, 185);
     const Eigen::Vector3d rgb = base + 6 * Eigen::Vector3d(random.gaussian(), random.gaussian(), random.gaussian());  // the camera's colour noise
-    q.r = std::uint8_t(rgb.x()), q.g = std::uint8_t(rgb.y()), q.b = std::uint8_t(rgb.z());
+    const Eigen::Vector3d clamped = rgb.cwiseMax(0.0).cwiseMin(255.0);
+    q.r = std::uint8_t(clamped.x()), q.g = std::uint8_t(clamped.y()), q.b = std::uint8_t(clamped.z());
   }
   return cloud;
 }
