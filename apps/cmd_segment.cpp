@@ -65,7 +65,7 @@ void addSegmentCommand(CLI::App& app, Run& run) {
     if (!o->up.empty()) e.support.up = parseVector3(o->up, "--up").cast<double>().normalized();
     std::optional<CloudData> open;
     if (!o->open_cloud.empty()) open = readCloud(o->open_cloud);
-    const EnvironmentModel m = modelEnvironment(data.cloud, e, open ? &open->cloud : nullptr);
+    const EnvironmentModel m = modelEnvironment(data, e, open ? &*open : nullptr);
     const nlohmann::json doc = environmentDocument(m, {o->cloud, o->common.seed, effectiveOptions(*sub)});
     requireValidMap(doc, "segments.json");
     ensureDirectory(o->out);

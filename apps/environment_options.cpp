@@ -15,6 +15,8 @@ void addEnvironmentOptions(CLI::App& sub, EnvironmentParams& e) {
   sub.add_option("--max-front-height", e.fronts.max_height, "Tallest front (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-height", e.fronts.handle_height, "How far a handle's cells stand out of its front on average (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-rim-height", e.fronts.handle_rim_height, "How far the cells around them that belong to the handle stand out at least (m)")->capture_default_str()->group(g);
+  sub.add_option("--min-handle-area", e.fronts.min_handle_area, "A handle shows as many points standing out by the handle height as the plane around it holds over this area (m2)")->capture_default_str()->group(g);
+  sub.add_option("--handle-standoff", e.fronts.handle_standoff, "The farthest a handle's face stands out of its front (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-inset", e.fronts.handle_inset, "Typical distance from a door's free edge to its handle (m)")->capture_default_str()->group(g);
   sub.add_option("--handle-tolerance", e.fronts.handle_tolerance, "How far a handle may miss a drawer's middle or a door's inset (m)")->capture_default_str()->group(g);
   sub.add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str()->group(g);

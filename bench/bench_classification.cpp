@@ -124,7 +124,7 @@ void classifyOsdSegments(const std::string& model_path) {
     estimateNormals(data.cloud, NormalParams{});
     EnvironmentParams tabletop;
     tabletop.tabletop = true;
-    for (const ObjectCandidate& o : modelEnvironment(data.cloud, tabletop).objects) sets[1].push_back(o.points);
+    for (const ObjectCandidate& o : modelEnvironment(data, tabletop).objects) sets[1].push_back(o.points);
     const bool boxes = scene <= 24;
     std::printf("  learn%d (%s):", scene, boxes ? "boxes" : "cylinders");
     for (int source = 0; source < 2; ++source) {

@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     params.seed = seed;
     params.threads = threads;
     EnvironmentModel m;
-    const double seconds = bench::secondsOf([&] { m = modelEnvironment(merged.model.cloud, params, &merged.open_model->cloud); });
+    const double seconds = bench::secondsOf([&] { m = modelEnvironment(merged.model, params, &*merged.open_model); });
     const nlohmann::json truth = nlohmann::json::parse(std::ifstream(dir + "/ground_truth.json"));
     const nlohmann::json s = sim::evaluateMap(truth, environmentDocument(m, {dir, seed, {}}), "segments");
     const std::string sensor = p.sensor.kind == sim::SensorKind::Laser ? "laser" : p.sensor.color ? "camera" : "camera-bw";

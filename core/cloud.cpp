@@ -36,6 +36,7 @@ CloudData selectPoints(const CloudData& data, const std::vector<std::uint32_t>& 
     out.file_index.push_back(data.file_index[i]);
     if (data.fields.intensity) out.intensity.push_back(data.intensity[i]);
     if (data.fields.label) out.label.push_back(data.label[i]);
+    if (!data.views.empty()) out.views.push_back(data.views[i]);
   }
   out.cloud.width = static_cast<std::uint32_t>(out.cloud.size());
   out.cloud.height = 1;

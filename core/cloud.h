@@ -31,6 +31,9 @@ struct CloudData {
   std::vector<float> intensity;           // one per point when fields.intensity
   std::vector<std::uint32_t> label;       // one per point when fields.label
   std::vector<std::uint32_t> file_index;  // position of each point among the file's points
+  // A fused model's scans behind each point (bit k mod 64: scan k of the session); empty when not
+  // known, as for a cloud read from a file.
+  std::vector<std::uint64_t> views;
   std::uint32_t width = 0;                // as stored; height > 1 means organised
   std::uint32_t height = 0;
   std::size_t dropped_nonfinite = 0;      // NaN/Inf points left out

@@ -20,6 +20,7 @@ struct Accumulator {
   std::size_t count = 0;
   std::uint32_t first = 0;
   std::map<std::uint32_t, std::size_t> labels;
+  std::uint64_t views = 0;
 };
 
 void addPoint(Accumulator& a, const CloudData& d, std::uint32_t i) {
@@ -32,6 +33,7 @@ void addPoint(Accumulator& a, const CloudData& d, std::uint32_t i) {
   if (std::isfinite(p.curvature)) a.curvature += p.curvature;
   if (d.fields.intensity) a.intensity += d.intensity[i];
   if (d.fields.label) ++a.labels[d.label[i]];
+  if (!d.views.empty()) a.views |= d.views[i];
 }
 
 void emitCentroid(const Accumulator& a, const CloudData& in, CloudData& out) {
@@ -50,6 +52,7 @@ void emitCentroid(const Accumulator& a, const CloudData& in, CloudData& out) {
   if (in.fields.label)
     out.label.push_back(std::max_element(a.labels.begin(), a.labels.end(),
                                          [](const auto& x, const auto& y) { return x.second < y.second; })->first);
+  if (!in.views.empty()) out.views.push_back(a.views);
 }
 
 }  // namespace

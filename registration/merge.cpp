@@ -154,21 +154,26 @@ void estimateModelNormals(Cloud& model, double radius, int threads) {
 }
 
 // The registered scans of one state fused into one cloud on the model's voxel grid (each scan
-// already reduced on the same grid, so a voxel seen by several scans averages them).
+// already reduced on the same grid, so a voxel seen by several scans averages them), each point
+// with the scans it came from.
 std::optional<CloudData> fuseState(const std::vector<MergedScan>& scans, FrontState state, const MergeParams& params,
                                    Progress& progress) {
   Cloud all;
+  std::vector<std::uint64_t> views;
   bool any = false, color = true;
-  for (const MergedScan& scan : scans) {
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const MergedScan& scan = scans[k];
     if (scan.status != RegistrationStatus::Ok || scan.entry.state != state) continue;
     const CloudData part = scanInModel(scan, params);
     color = color && part.fields.color;
     all += part.cloud;
+    views.resize(all.size(), std::uint64_t(1) << (k % 64));
     any = true;
     progress.advance();
   }
   if (!any) return std::nullopt;
   CloudData data = fromCloud(all);
+  data.views = std::move(views);
   data.fields.color = color;
   data.fields.normals = true;
   data = reduceToVoxelCentroids(data, VoxelParams{params.model_voxel});

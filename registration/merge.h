@@ -40,7 +40,8 @@ struct MergedScan {
 
 struct MergeResult {
   // The registered scans of state closed (formats.md section 1) fused at full resolution: xyz,
-  // colour where every merged scan has it, normals, curvature. Empty when none is closed.
+  // colour where every merged scan has it, normals, curvature, and the scans behind each point
+  // (`views`). Empty when none is closed.
   CloudData model;
   std::optional<CloudData> open_model;  // the same for the scans of state open, when there are any
   std::vector<MergedScan> scans;  // in session order

@@ -33,7 +33,8 @@ void markCounters(std::vector<SupportSurface>& tables, const std::vector<Detecte
 
 }  // namespace
 
-EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& params, const Cloud* open) {
+EnvironmentModel modelEnvironment(const CloudData& model, const EnvironmentParams& params, const CloudData* open) {
+  const Cloud& cloud = model.cloud;
   EnvironmentModel m;
   SupportParams support = params.support;
   support.planes.seed = params.seed;
@@ -52,10 +53,10 @@ EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& p
     fronts.up = m.up;
     fronts.seed = fronts.lines.seed = fronts.gap_lines.seed = params.seed;
     const std::vector<PlanePiece> vertical = findVerticalPieces(cloud, fronts);
-    m.fronts = findFronts(cloud, vertical, fronts);
+    m.fronts = findFronts(cloud, vertical, fronts, model.views.size() == cloud.size() ? model.views : std::vector<std::uint64_t>{});
     m.walls = findWalls(cloud, vertical, m.fronts, m.up, params.walls);
     dropFrontsOnWalls(m.fronts, m.walls, m.up, params.walls);
-    m.articulations = articulationsOf(cloud, m.fronts, open, params.articulation);
+    m.articulations = articulationsOf(cloud, m.fronts, open ? &open->cloud : nullptr, params.articulation);
     markCounters(m.tables, m.fronts, m.up);
   }
   const std::vector<char> at_walls = pointsAtWalls(cloud, m.walls, m.up, params.walls);

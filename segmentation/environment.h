@@ -45,7 +45,8 @@ struct EnvironmentModel {
   Eigen::AlignedBox3d bounds;
 };
 
-// Needs normals. `open`: the same place with some fronts opened, in the same frame.
-EnvironmentModel modelEnvironment(const Cloud& cloud, const EnvironmentParams& params, const Cloud* open = nullptr);
+// Needs normals. `model.views`, where known, tells the handles on fronts from what only some of
+// the scans saw there. `open`: the same place with some fronts opened, in the same frame.
+EnvironmentModel modelEnvironment(const CloudData& model, const EnvironmentParams& params, const CloudData* open = nullptr);
 
 }  // namespace kitchenmap

@@ -1,6 +1,7 @@
 #include "segmentation/fronts.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <iterator>
 #include <numeric>
@@ -73,6 +74,7 @@ struct PlaneImage {
   std::vector<int> beyond;                         // points from the handle depth out to twice it
   std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
   std::vector<std::pair<int, Eigen::Vector3f>> surface_colours;  // (cell, rgb) of each point counted in `on`
+  std::vector<std::uint64_t> on_views;             // per cell: the scans behind its points in `on` (when known)
 
   int index(int s, int t) const { return t * width + s; }
   bool inside(int s, int t) const { return s >= 0 && t >= 0 && s < width && t < height; }
@@ -93,7 +95,7 @@ Eigen::Vector3d outwardNormal(const Cloud& cloud, const PlanePiece& piece) {
   return agree < 0 ? -n : n;
 }
 
-PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
+PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p, const std::vector<std::uint64_t>& views) {
   PlaneImage im;
   im.cell = p.cell;
   im.normal = outwardNormal(cloud, piece);
@@ -112,6 +114,7 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
   const std::size_t cells = std::size_t(im.width) * std::size_t(im.height);
   im.on.assign(cells, 0), im.behind.assign(cells, 0), im.front_count.assign(cells, 0), im.front_offset.assign(cells, 0);
   im.beyond.assign(cells, 0);
+  if (!views.empty()) im.on_views.assign(cells, 0);
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d q = position(cloud, i) - im.origin;
     const double off = im.normal.dot(q);
@@ -136,6 +139,7 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
     if (off <= im.band && !(n.allFinite() && std::abs(n.dot(im.normal)) < std::cos(45 * M_PI / 180))) {
       ++im.on[c];
       im.surface_colours.push_back({c, cloud[i].getRGBVector3i().cast<float>()});
+      if (!views.empty()) im.on_views[c] |= views[i];
     }
   }
   return im;
@@ -346,6 +350,75 @@ std::vector<std::vector<int>> handleGroups(const PlaneImage& im, const std::vect
   return groups;
 }
 
+// The points a cell on the plane typically holds in the ring `width` cells wide around `r`: the
+// median over the cells holding any (0 for none).
+double typicalOnCountAround(const PlaneImage& im, const Region& r, int width) {
+  std::vector<int> counts;
+  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
+    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s) {
+      if (!im.inside(s, t) || r.contains(Eigen::Vector2d(s + 0.5, t + 0.5))) continue;
+      if (const int n = im.on[im.index(s, t)]; n > 0) counts.push_back(n);
+    }
+  return counts.empty() ? 0.0 : double(median(std::move(counts)));
+}
+
+// How many scans saw the plane in the ring `width` cells wide around `r`.
+int scansAround(const PlaneImage& im, const Region& r, int width) {
+  std::uint64_t seen = 0;
+  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
+    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s)
+      if (im.inside(s, t) && !r.contains(Eigen::Vector2d(s + 0.5, t + 0.5))) seen |= im.on_views[im.index(s, t)];
+  return int(std::bitset<64>(seen).count());
+}
+
+// How many scans a set of points stands for, each weighed by its share of them (the inverse
+// Simpson index: k scans alike give k; one scan, and a few points that other scans' noise put
+// beside its own, about 1). `views`: the scans behind each point.
+double effectiveScans(const std::vector<std::uint64_t>& views) {
+  std::array<double, 64> points_of{};
+  for (std::uint64_t v : views)
+    for (int k = 0; k < 64; ++k) points_of[std::size_t(k)] += double((v >> k) & 1u);
+  double sum = 0, sum_of_squares = 0;
+  for (double n : points_of) sum += n, sum_of_squares += n * n;
+  return sum_of_squares > 0 ? sum * sum / sum_of_squares : 0;
+}
+
+// The points of a group of cells that stand out of the plane by `height`: their sum, how far
+// out each stands, and the scans behind each (when `views` are known).
+struct StandingPoints {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::vector<double> offsets;
+  std::vector<std::uint64_t> views;
+};
+
+StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const std::vector<int>& group, double height,
+                              const std::vector<std::uint64_t>& views) {
+  StandingPoints standing;
+  std::vector<bool> in_group(im.on.size(), false);
+  for (int c : group) in_group[c] = true;
+  for (const auto& [i, c] : im.members) {
+    const double offset = im.normal.dot(position(cloud, i) - im.origin);
+    if (!in_group[c] || offset <= height) continue;
+    standing.sum += position(cloud, i), standing.offsets.push_back(offset);
+    if (!views.empty()) standing.views.push_back(views[i]);
+  }
+  return standing;
+}
+
+// Whether the standing points of a group spanning `r` are a handle's face, seen whole: as many
+// as the plane's typical cell around it holds over `min_handle_area` (noise's tail stands out in
+// a few points), standing no farther out than `handle_standoff` (their median; what stands
+// farther is another panel in front), and, where the scans are known, from most of the scans
+// that saw the plane around it (dust, a reflection or something that moved stands in front of a
+// front in one scan of several).
+bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, const FrontParams& p,
+                       bool scans_known) {
+  const double n = double(standing.offsets.size());
+  const double least = p.min_handle_area / (im.cell * im.cell) * typicalOnCountAround(im, r, 4);
+  if (n == 0 || n < least || median(standing.offsets) > p.handle_standoff) return false;
+  return !scans_known || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
+}
+
 // Handles: compact groups of cells whose points stand out of the plane on average (robust to
 // noise wider than the handle's height), surrounded by the plane and away from the image's
 // border (a counter's edge or a chair in front is no handle). Out of the local level, a group's
@@ -356,7 +429,9 @@ std::vector<std::vector<int>> handleGroups(const PlaneImage& im, const std::vect
 // neighbourhoods are tried too: sparse noisy views show a knob only in the pool. (Elsewhere
 // pools only lift the edges of panels standing out a little; pools along strips, tried for
 // bars one cell wide, also lift the sensor's small clusters of dust in front of a surface.)
-std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, double height, double rim_height) {
+std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, const FrontParams& p,
+                                     const std::vector<std::uint64_t>& views) {
+  const double height = p.handle_height, rim_height = p.handle_rim_height;
   constexpr double kHandleSolidity = 0.15, kFarShare = 0.2;
   const Proudness cells(im, cellOffsets(im)), pooled(im, pooledOffsets(im));
   const auto standsOut = [&](int c, double least, double spreads, bool rim) {
@@ -389,20 +464,15 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, d
     int near = 0, far = 0;
     for (int c : group) near += im.front_count[c], far += im.beyond[c];
     if (far > kFarShare * near) continue;
+    const StandingPoints standing = standingPoints(im, cloud, group, height, views);
+    if (!showsAHandlesFace(im, r, standing, p, !views.empty())) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
     const double longer = std::max(r.width(), r.height()) * cell, shorter = std::min(r.width(), r.height()) * cell;
     h.handle.kind = longer >= 0.06 && longer >= 2.2 * shorter ? "bar" : "knob";
     h.handle.vertical = h.handle.kind == "bar" && r.height() > r.width();
-    // Its position: the mean of its points that stand out.
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    std::size_t n = 0;
-    std::vector<bool> in_group(im.on.size(), false);
-    for (int c : group) in_group[c] = true;
-    for (const auto& [i, c] : im.members)
-      if (in_group[c] && im.normal.dot(position(cloud, i) - im.origin) > height) sum += position(cloud, i), ++n;
-    h.handle.position = n ? Eigen::Vector3d(sum / double(n)) : im.at(h.centre.x(), h.centre.y());
+    h.handle.position = standing.sum / double(standing.offsets.size());  // the mean of its points that stand out
     handles.push_back(h);
   }
   return handles;
@@ -919,10 +989,11 @@ DetectedFront frontOf(const PlaneImage& im, const Leaf& leaf, const std::array<d
   return f;
 }
 
-std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p) {
-  const PlaneImage im = imageOf(cloud, piece, p);
+std::vector<DetectedFront> frontsOfPiece(const Cloud& cloud, const PlanePiece& piece, const FrontParams& p,
+                                         const std::vector<std::uint64_t>& views) {
+  const PlaneImage im = imageOf(cloud, piece, p, views);
   const RowSpan rows = rowsOnPlane(im, p.off_plane_row);
-  const std::vector<ImageHandle> handles = handlesOnRows(findHandles(im, cloud, p.handle_height, p.handle_rim_height), rows);
+  const std::vector<ImageHandle> handles = handlesOnRows(findHandles(im, cloud, p, views), rows);
   const std::vector<bool> occupied = occupancy(im, handles, rows);
   const EdgeEvidence edges = edgeEvidence(im, occupied, handles);
   // Border and gap points are fitted apart: the sparse gaps would otherwise wait behind the many
@@ -1006,11 +1077,12 @@ std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams
   return vertical;
 }
 
-std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params) {
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params,
+                                      const std::vector<std::uint64_t>& views) {
   std::vector<DetectedFront> fronts;
   for (const PlanePiece& piece : vertical) {
     if (isNoiseTail(piece, vertical)) continue;
-    std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params);
+    std::vector<DetectedFront> found = frontsOfPiece(cloud, piece, params, views);
     for (DetectedFront& f : found) f.depth = depthBehind(f, vertical, params.max_depth);
     fronts.insert(fronts.end(), found.begin(), found.end());
   }

@@ -46,6 +46,8 @@ struct FrontParams {
   double handle_depth = 0.08;     // metres in front of the plane still counted as a handle
   double handle_height = 0.015;   // metres: a handle's cells stand this far out on average ...
   double handle_rim_height = 0.010;  // ... and the cells around them that belong to it at least this far
+  double min_handle_area = 2.2e-4; // square metres: a handle shows as many points standing out by handle_height as the plane's typical cell around it holds over this area
+  double handle_standoff = 0.05;   // metres: the farthest a handle's face stands out (pulls and knobs stand 2-4.5 cm out)
   double handle_inset = 0.04;     // metres from a door's free edge to its handle's centre, typically
   double handle_tolerance = 0.02; // metres a handle may miss the middle of a drawer or a door's inset
   double off_plane_row = 0.01;    // metres: rows at a piece's top or bottom this far off its level hold no front (a counter's edge, a plinth)
@@ -81,6 +83,8 @@ struct DetectedFront {
 std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams& params);
 
 // The fronts of every piece of `vertical` (from findVerticalPieces), piece by piece.
-std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params);
+// `views` (CloudData::views, one per point, or empty where not known): the scans behind each point.
+std::vector<DetectedFront> findFronts(const Cloud& cloud, const std::vector<PlanePiece>& vertical, const FrontParams& params,
+                                      const std::vector<std::uint64_t>& views = {});
 
 }  // namespace kitchenmap

@@ -267,8 +267,8 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
   environment.seed = params.seed;
   environment.threads = params.threads;
   if (r.merged.world_frame && session.ground_plane) environment.ground = session.ground_plane;
-  const Cloud* open = r.merged.open_model ? &r.merged.open_model->cloud : nullptr;
-  timed(r, "environment modelling", [&] { r.environment = modelEnvironment(r.merged.model.cloud, environment, open); });
+  const CloudData* open = r.merged.open_model ? &*r.merged.open_model : nullptr;
+  timed(r, "environment modelling", [&] { r.environment = modelEnvironment(r.merged.model, environment, open); });
   timed(r, "object classification", [&] { classifyObjects(r, params); });
   r.map = mapDocument(r, params, config, session_name);
   return r;

@@ -47,6 +47,24 @@ TEST(VoxelReduction, AveragesPointsAndAttributes) {
   EXPECT_EQ(r.label[1], 1u);
 }
 
+TEST(VoxelReduction, AVoxelKeepsEveryScanBehindItsPoints) {
+  CloudData d;
+  const std::vector<Eigen::Vector3f> at = {{0.001f, 0, 0}, {0.004f, 0, 0}, {0.5f, 0, 0}};
+  const std::vector<std::uint64_t> scans = {0b0001, 0b0100, 0b0010};
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    Point p;
+    p.getVector3fMap() = at[i];
+    d.cloud.push_back(p);
+    d.file_index.push_back(std::uint32_t(i));
+  }
+  d.views = scans;
+  const CloudData r = reduceToVoxelCentroids(d, {0.01});
+  ASSERT_EQ(r.views.size(), 2u);
+  EXPECT_EQ(r.views[0], 0b0101u);
+  EXPECT_EQ(r.views[1], 0b0010u);
+  EXPECT_EQ(selectPoints(r, std::vector<std::uint32_t>{1}).views, std::vector<std::uint64_t>{0b0010});
+}
+
 TEST(VoxelReduction, RejectsANonPositiveLeaf) {
   EXPECT_THROW(reduceToVoxelCentroids(CloudData{}, {0.0}), std::exception);
 }

@@ -58,9 +58,10 @@ Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles, doubl
   return cloud;
 }
 
-// The fronts found on a row facing -y, left to right and, in a column, bottom to top.
-std::vector<DetectedFront> frontsOfRow(const Cloud& cloud) {
-  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{});
+// The fronts found on a row facing -y, left to right and, in a column, bottom to top. `views`:
+// the scans behind each point, where known.
+std::vector<DetectedFront> frontsOfRow(const Cloud& cloud, const std::vector<std::uint64_t>& views = {}) {
+  std::vector<DetectedFront> fronts = findFronts(cloud, findVerticalPieces(cloud, FrontParams{}), FrontParams{}, views);
   std::sort(fronts.begin(), fronts.end(), [](const auto& a, const auto& b) {
     return a.corners[0].x() + a.corners[0].z() < b.corners[0].x() + b.corners[0].z();
   });
@@ -78,20 +79,33 @@ void expectRectangles(const std::vector<DetectedFront>& fronts, const std::vecto
   }
 }
 
-TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
-  // A pair of doors (0-0.4, 0.4-0.8 m) with vertical bars at their shared edge, and three drawers
-  // stacked at 0.8-1.2 m (0.1-0.4, 0.4-0.65 and 0.65-0.86 m high) with horizontal bars in their
-  // middle, 5 cm below their tops.
-  const auto box = [](double x0, double z0, double x1, double z1) {
-    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
-  };
-  const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
-                                           box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
-                                           box(0.94, 0.34, 1.06, 0.36)});
-  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
+Eigen::AlignedBox2d box(double x0, double z0, double x1, double z1) {
+  return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
+}
+
+// A pair of doors (0-0.4, 0.4-0.8 m) with vertical bars at their shared edge, and three drawers
+// stacked at 0.8-1.2 m (0.1-0.4, 0.4-0.65 and 0.65-0.86 m high) with horizontal bars in their
+// middle, 5 cm below their tops: the bars, and (below) the fronts.
+const std::vector<Eigen::AlignedBox2d> kDoorsAndDrawersBars = {box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
+                                                              box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
+                                                              box(0.94, 0.34, 1.06, 0.36)};
+
+void expectDoorsAndDrawers(const std::vector<DetectedFront>& fronts) {
   const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
                                                        {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
   ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
+}
+
+// A row of kDoorsAndDrawersBars and something more standing in front of it.
+Cloud doorsAndDrawersWith(const Eigen::AlignedBox2d& more) {
+  std::vector<Eigen::AlignedBox2d> bars = kDoorsAndDrawersBars;
+  bars.push_back(more);
+  return frontRowWithHandles(bars);
+}
+
+TEST(Fronts, HandlesLayOutAFrontRowWhoseGapsAreInvisible) {
+  const std::vector<DetectedFront> fronts = frontsOfRow(frontRowWithHandles(kDoorsAndDrawersBars));
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
   for (std::size_t k = 0; k < fronts.size(); ++k) {
     EXPECT_EQ(fronts[k].cls, k < 2 ? "cabinet" : "drawer") << k;
   }
@@ -102,16 +116,11 @@ TEST(Fronts, ABarSeenInTwoPiecesIsOneHandle) {
   // shadows of its posts, hid 3 cm of its middle: three empty cells of the plane image). Two
   // pieces side by side at one height would be the handles of two fronts, and the layout would
   // cut the drawer stack in two.
-  const auto box = [](double x0, double z0, double x1, double z1) {
-    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
-  };
   const Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
                                            box(0.94, 0.80, 0.98, 0.82), box(1.01, 0.80, 1.06, 0.82),
                                            box(0.94, 0.59, 1.06, 0.61), box(0.94, 0.34, 1.06, 0.36)});
   const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
-  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
-                                                       {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
-  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
   ASSERT_TRUE(fronts[4].handle.has_value());
   EXPECT_EQ(fronts[4].handle->kind, "bar");
   EXPECT_NEAR(fronts[4].handle->position.x(), 1.0, 0.01);
@@ -121,21 +130,51 @@ TEST(Fronts, APanelsEdgeStandingInFrontOfTheRowIsNoHandle) {
   // The row of the tests above, and in front of its second door the edge of a panel 3 cm out
   // (2 cm wide, 25 cm tall) that hides the door for 4 cm beside it: proud cells with the plane on
   // three sides only. Read as a handle it would be a second bar on that door.
-  const auto box = [](double x0, double z0, double x1, double z1) {
-    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
-  };
-  Cloud cloud = frontRowWithHandles({box(0.35, 0.62, 0.37, 0.78), box(0.43, 0.62, 0.45, 0.78),
-                                     box(0.94, 0.80, 1.06, 0.82), box(0.94, 0.59, 1.06, 0.61),
-                                     box(0.94, 0.34, 1.06, 0.36), box(0.60, 0.15, 0.62, 0.40)});
+  Cloud cloud = doorsAndDrawersWith(box(0.60, 0.15, 0.62, 0.40));
   const Eigen::AlignedBox2d hidden = box(0.62, 0.15, 0.66, 0.40);
   for (auto it = cloud.begin(); it != cloud.end();)
     it = it->y == 0.0f && hidden.contains(Eigen::Vector2d(it->x, it->z)) ? cloud.erase(it) : it + 1;
   const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
-  const std::vector<std::array<double, 4>> expected = {{0.0, 0.1, 0.4, 0.86}, {0.4, 0.1, 0.8, 0.86},
-                                                       {0.8, 0.1, 1.2, 0.4}, {0.8, 0.4, 1.2, 0.65}, {0.8, 0.65, 1.2, 0.86}};
-  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, expected));
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
   ASSERT_TRUE(fronts[1].handle.has_value());
   EXPECT_NEAR(fronts[1].handle->position.x(), 0.44, 0.01);
+}
+
+TEST(Fronts, AStripStandingFartherOutThanHandlesDoIsNoHandle) {
+  // The row of the tests above, and on its first door a strip 2 cm wide and 14 cm tall standing
+  // 6 cm out, the plane round it (the edge of a shelf's side panel beside a row's end panel, seen
+  // through a gap): shaped as a bar, but no pull stands that far out. Read as a second handle on
+  // that door it would split the door in two.
+  const Eigen::AlignedBox2d strip = box(0.10, 0.30, 0.12, 0.44);
+  Cloud cloud = doorsAndDrawersWith(strip);
+  for (Point& q : cloud)
+    if (q.y < 0 && strip.contains(Eigen::Vector2d(q.x, q.z))) q.y = -0.06f;
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud);
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
+  ASSERT_TRUE(fronts[0].handle.has_value());
+  EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
+}
+
+TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
+  // The row of the tests above seen by four scans alike, and a knob-sized cluster 3 cm in front of
+  // the first door that one of them saw (dust): its plane is seen behind it by the others. Read as
+  // a second handle on that door it would split the door in two.
+  Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
+  std::vector<std::uint64_t> views(cloud.size());
+  for (std::size_t i = 0; i < views.size(); ++i) views[i] = std::uint64_t(1) << (i % 4);
+  for (double x = -0.015; x <= 0.015; x += 0.0025)  // as dense as that scan's returns there
+    for (double z = -0.015; z <= 0.015; z += 0.0025) {
+      if (x * x + z * z > 0.015 * 0.015) continue;
+      Point q;
+      q.x = float(0.20 + x), q.y = -0.03f, q.z = float(0.30 + z);
+      q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
+      cloud.push_back(q);
+      views.push_back(1);
+    }
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud, views);
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
+  ASSERT_TRUE(fronts[0].handle.has_value());
+  EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
 }
 
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
@@ -144,9 +183,6 @@ TEST(Fronts, APanelsEdgeStandingInFrontOfTheRowIsNoHandle) {
 // sees the carcass edge through the 3 mm gap between the doors: the odd point along it there,
 // lighter than the fronts (whose colour is noisy), which parts them.
 Cloud twoDoorsWithTheirGapSeenInColour(double gap_sighting_share) {
-  const auto box = [](double x0, double z0, double x1, double z1) {
-    return Eigen::AlignedBox2d(Eigen::Vector2d(x0, z0), Eigen::Vector2d(x1, z1));
-  };
   Cloud cloud = frontRowWithHandles({box(0.03, 0.48, 0.05, 0.62), box(0.75, 0.68, 0.77, 0.82)}, 0.8);
   Random random(3, 0);
   for (Point& q : cloud) {
@@ -250,7 +286,7 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
   test::ScratchDir dir;
   const SimulatedModel s = laserKitchen(dir);
   ASSERT_TRUE(s.merged.open_model.has_value());
-  const EnvironmentModel m = modelEnvironment(s.merged.model.cloud, EnvironmentParams{}, &s.merged.open_model->cloud);
+  const EnvironmentModel m = modelEnvironment(s.merged.model, EnvironmentParams{}, &*s.merged.open_model);
   const nlohmann::json scores = sim::evaluateMap(s.truth, environmentDocument(m, {}), "segments");
   EXPECT_GE(scores["front_recall"].get<double>(), 0.9) << scores.dump();
   EXPECT_GE(scores["front_precision"].get<double>(), 0.75) << scores.dump();
@@ -295,7 +331,7 @@ TEST_P(CameraKitchenFronts, AreFoundWhereTheRowIsSeenSparsely) {
   MergeParams merge;
   merge.trust_poses = true;
   const MergeResult merged = mergeSession(readSession(dir.path()), merge);
-  const EnvironmentModel m = modelEnvironment(merged.model.cloud, EnvironmentParams{});
+  const EnvironmentModel m = modelEnvironment(merged.model, EnvironmentParams{});
   const nlohmann::json truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
   const nlohmann::json scores = sim::evaluateMap(truth, environmentDocument(m, {}), "segments");
   EXPECT_GE(scores["front_recall"].get<double>(), 0.9) << scores.dump();
@@ -305,8 +341,9 @@ TEST_P(CameraKitchenFronts, AreFoundWhereTheRowIsSeenSparsely) {
 
 // Seed 1: a drawer's knob at the height of the next door's bar; seed 5: knobs at the sparse end;
 // seed 3: a door's bar whose proud cells noise scatters thinly over its extent; seed 9: a stack
-// of drawers whose top bar shows in two pieces.
-INSTANTIATE_TEST_SUITE_P(Seeds, CameraKitchenFronts, ::testing::Values(1u, 5u, 3u, 9u));
+// of drawers whose top bar shows in two pieces; seed 10: noise's tail standing out in a patch on
+// a door (eleven points where a cell typically holds nine), which read as a bar split the door.
+INSTANTIATE_TEST_SUITE_P(Seeds, CameraKitchenFronts, ::testing::Values(1u, 5u, 3u, 9u, 10u));
 
 }  // namespace
 }  // namespace kitchenmap

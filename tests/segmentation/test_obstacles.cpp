@@ -95,7 +95,7 @@ TEST(Obstacles, WhatStandsOnTheFloorIsBoxedAlsoWhenItsLegsAreHidden) {
   const RoomCorner room;
   EnvironmentParams params;
   params.ground = Eigen::Vector4d(0, 0, 1, 0);
-  const EnvironmentModel m = modelEnvironment(room.cloud, params);
+  const EnvironmentModel m = modelEnvironment(fromCloud(room.cloud), params);
   ASSERT_EQ(m.obstacles.size(), 2u);
   for (const Obstacle& o : m.obstacles) {
     const Eigen::AlignedBox3d& truth = o.bbox.center().x() < 1.5 ? room.bin : room.chair;
