@@ -35,6 +35,8 @@ void markCounters(std::vector<SupportSurface>& tables, const std::vector<Detecte
 
 EnvironmentModel modelEnvironment(const CloudData& model, const EnvironmentParams& params, const CloudData* open) {
   const Cloud& cloud = model.cloud;
+  const std::vector<std::uint64_t> unknown;
+  const std::vector<std::uint64_t>& views = model.views.size() == cloud.size() ? model.views : unknown;
   EnvironmentModel m;
   SupportParams support = params.support;
   support.planes.seed = params.seed;
@@ -53,7 +55,7 @@ EnvironmentModel modelEnvironment(const CloudData& model, const EnvironmentParam
     fronts.up = m.up;
     fronts.seed = fronts.lines.seed = fronts.gap_lines.seed = params.seed;
     const std::vector<PlanePiece> vertical = findVerticalPieces(cloud, fronts);
-    m.fronts = findFronts(cloud, vertical, fronts, model.views.size() == cloud.size() ? model.views : std::vector<std::uint64_t>{});
+    m.fronts = findFronts(cloud, vertical, fronts, views);
     m.walls = findWalls(cloud, vertical, m.fronts, m.up, params.walls);
     dropFrontsOnWalls(m.fronts, m.walls, m.up, params.walls);
     m.articulations = articulationsOf(cloud, m.fronts, open ? &open->cloud : nullptr, params.articulation);
