@@ -350,24 +350,28 @@ std::vector<std::vector<int>> handleGroups(const PlaneImage& im, const std::vect
   return groups;
 }
 
+// Calls `visit(cell)` for each cell of the image in the ring `width` cells wide around `r`.
+template <typename Visit>
+void forEachCellAround(const PlaneImage& im, const Region& r, int width, Visit visit) {
+  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
+    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s)
+      if (im.inside(s, t) && !r.contains(Eigen::Vector2d(s + 0.5, t + 0.5))) visit(im.index(s, t));
+}
+
 // The points a cell on the plane typically holds in the ring `width` cells wide around `r`: the
 // median over the cells holding any (0 for none).
 double typicalOnCountAround(const PlaneImage& im, const Region& r, int width) {
   std::vector<int> counts;
-  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
-    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s) {
-      if (!im.inside(s, t) || r.contains(Eigen::Vector2d(s + 0.5, t + 0.5))) continue;
-      if (const int n = im.on[im.index(s, t)]; n > 0) counts.push_back(n);
-    }
+  forEachCellAround(im, r, width, [&](int c) {
+    if (im.on[c] > 0) counts.push_back(im.on[c]);
+  });
   return counts.empty() ? 0.0 : double(median(std::move(counts)));
 }
 
 // How many scans saw the plane in the ring `width` cells wide around `r`.
 int scansAround(const PlaneImage& im, const Region& r, int width) {
   std::uint64_t seen = 0;
-  for (int t = int(r.t0) - width; t < int(r.t1) + width; ++t)
-    for (int s = int(r.s0) - width; s < int(r.s1) + width; ++s)
-      if (im.inside(s, t) && !r.contains(Eigen::Vector2d(s + 0.5, t + 0.5))) seen |= im.on_views[im.index(s, t)];
+  forEachCellAround(im, r, width, [&](int c) { seen |= im.on_views[c]; });
   return int(std::bitset<64>(seen).count());
 }
 
