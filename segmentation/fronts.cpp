@@ -415,12 +415,11 @@ StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const st
 // farther is another panel in front), and, where the scans are known, from most of the scans
 // that saw the plane around it (dust, a reflection or something that moved stands in front of a
 // front in one scan of several).
-bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, const FrontParams& p,
-                       bool scans_known) {
+bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, const FrontParams& p) {
   const double n = double(standing.offsets.size());
   const double least = p.min_handle_area / (im.cell * im.cell) * typicalOnCountAround(im, r, 4);
   if (n == 0 || n < least || median(standing.offsets) > p.handle_standoff) return false;
-  return !scans_known || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
+  return standing.views.empty() || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
 }
 
 // Handles: compact groups of cells whose points stand out of the plane on average (robust to
@@ -469,7 +468,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     for (int c : group) near += im.front_count[c], far += im.beyond[c];
     if (far > kFarShare * near) continue;
     const StandingPoints standing = standingPoints(im, cloud, group, height, views);
-    if (!showsAHandlesFace(im, r, standing, p, !views.empty())) continue;
+    if (!showsAHandlesFace(im, r, standing, p)) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
