@@ -186,6 +186,28 @@ bool everyPoseKnown(const Session& session) {
   return std::all_of(session.scans.begin(), session.scans.end(), [](const ScanEntry& e) { return e.sensor_pose.has_value(); });
 }
 
+// The pose graph one state at a time: first the state of the first scan (the reference), from
+// the registrations among its own scans, then the other state's scans with those poses held.
+// A registration across the states sees fronts that moved; in one graph it would bend the
+// closed model, where the fronts are found, towards the open one. `weights` are the first
+// state's.
+std::vector<Eigen::Isometry3d> optimiseStateByState(const Session& session, const std::vector<Eigen::Isometry3d>& initial,
+                                                    const std::vector<PoseGraphEdge>& edges,
+                                                    const std::vector<PosePrior>& priors, const PoseGraphParams& params,
+                                                    PoseGraphWeights* weights) {
+  const FrontState first = session.scans.front().state;
+  const auto inFirst = [&](std::size_t i) { return session.scans[i].state == first; };
+  std::vector<PoseGraphEdge> within, across;
+  for (const PoseGraphEdge& e : edges) (inFirst(e.from) && inFirst(e.to) ? within : across).push_back(e);
+  std::vector<PosePrior> first_priors, other_priors;
+  for (const PosePrior& p : priors) (inFirst(p.scan) ? first_priors : other_priors).push_back(p);
+  std::vector<Eigen::Isometry3d> poses = optimiseWeighedPoseGraph(initial, within, first_priors, params, weights);
+  if (across.empty() && other_priors.empty()) return poses;
+  std::vector<bool> held(initial.size());
+  for (std::size_t i = 0; i < held.size(); ++i) held[i] = inFirst(i);
+  return optimiseWeighedPoseGraph(poses, across, other_priors, params, nullptr, held);
+}
+
 // Registration and the pose graph: every scan's pose and status.
 void registerScans(const Session& session, const MergeParams& params, MergeResult& result) {
   const std::size_t n = session.scans.size();
@@ -204,7 +226,7 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
                                   : placeScan(session, i, prepared, result.scans, params, poses, edges));
     progress.advance();
   }
-  poses = optimiseWeighedPoseGraph(poses, edges, priors, params.pose_graph, &result.weights);
+  poses = optimiseStateByState(session, poses, edges, priors, params.pose_graph, &result.weights);
   for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
   result.edges = edges.size();
   result.world_frame = !priors.empty();

@@ -2,8 +2,9 @@
 // Multi-view registration of a session (formats.md section 1) into one model: every scan is
 // registered against up to `neighbours` scans before it (with the sensor poses as starts where
 // known) and against up to `loop_closures` earlier scans it overlaps once placed; the poses are
-// refined jointly by a pose graph, and the scans whose registration succeeded are fused, at full
-// resolution and per front state, into one cloud each. Registrations per scan are bounded, so the cost grows linearly with the scans.
+// refined jointly by a pose graph (first the state of the first scan, from its own scans' edges,
+// then the other state's scans with those held), and the scans whose registration succeeded are
+// fused, at full resolution and per front state, into one cloud each. Registrations per scan are bounded, so the cost grows linearly with the scans.
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,7 +47,7 @@ struct MergeResult {
   std::optional<CloudData> open_model;  // the same for the scans of state open, when there are any
   std::vector<MergedScan> scans;  // in session order
   std::size_t edges = 0;          // registrations in the pose graph
-  PoseGraphWeights weights;       // how the pose graph weighed them against the sensor poses
+  PoseGraphWeights weights;       // how the pose graph weighed them against the sensor poses (first scan's state)
   double voxel = 0;               // the registration voxel (0 when the poses were trusted)
   bool world_frame = false;       // true: poses in the sensor poses' world frame; false: scan 0's frame
 };

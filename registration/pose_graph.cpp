@@ -134,7 +134,8 @@ std::optional<double> priorSigmaFromEdges(const std::vector<PoseGraphEdge>& edge
 
 std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                  const std::vector<PoseGraphEdge>& edges,
-                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params) {
+                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params,
+                                                 const std::vector<bool>& held) {
   if (initial.empty() || (edges.empty() && priors.empty())) return initial;
   std::vector<PoseBlock> blocks(initial.size());
   for (std::size_t i = 0; i < initial.size(); ++i) {
@@ -154,10 +155,15 @@ std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isomet
   }
   for (PoseBlock& b : blocks)
     if (problem.HasParameterBlock(b.q)) problem.SetManifold(b.q, new ceres::EigenQuaternionManifold);
-  if (priors.empty() && problem.HasParameterBlock(blocks[0].q)) {
-    problem.SetParameterBlockConstant(blocks[0].q);
-    problem.SetParameterBlockConstant(blocks[0].t);
-  }
+  const auto hold = [&](PoseBlock& b) {
+    if (!problem.HasParameterBlock(b.q)) return;
+    problem.SetParameterBlockConstant(b.q);
+    problem.SetParameterBlockConstant(b.t);
+  };
+  const bool any_held = std::find(held.begin(), held.end(), true) != held.end();
+  for (std::size_t i = 0; i < held.size() && i < blocks.size(); ++i)
+    if (held[i]) hold(blocks[i]);
+  if (priors.empty() && !any_held) hold(blocks[0]);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   options.max_num_iterations = params.max_iterations;
@@ -176,12 +182,13 @@ std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isomet
 
 std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
-                                                        const PoseGraphParams& params, PoseGraphWeights* weights) {
+                                                        const PoseGraphParams& params, PoseGraphWeights* weights,
+                                                        const std::vector<bool>& held) {
   const std::optional<double> prior_sigma = priorSigmaFromEdges(edges, priors);
-  if (!prior_sigma) return optimisePoseGraph(initial, edges, priors, params);
+  if (!prior_sigma) return optimisePoseGraph(initial, edges, priors, params, held);
   const double sigma = std::max(params.min_prior_sigma, *prior_sigma);
   for (PosePrior& p : priors) p.weight = 1 / (sigma * sigma);
-  const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params);
+  const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params, held);
   double chi_square = 0;
   for (const PoseGraphEdge& e : edges) chi_square += edgeChiSquare(e, poses, params.metres_per_radian);
   constexpr double kEdgeFreedom = 6;  // degrees of freedom of an edge's chi-square
@@ -194,7 +201,7 @@ std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen:
   // times it.
   PoseGraphParams robust = params;
   robust.edge_loss_chi_square = kEdgeFreedom;
-  return optimisePoseGraph(poses, edges, priors, robust);
+  return optimisePoseGraph(poses, edges, priors, robust, held);
 }
 
 }  // namespace kitchenmap

@@ -37,10 +37,12 @@ struct PoseGraphParams {
 };
 
 // The poses (scan frame -> world) that best agree with the edges and the priors, from `initial`.
-// Without priors the first pose stays fixed (the gauge). Poses no edge or prior touches stay.
+// Poses marked in `held` stay as they are; without priors or held poses the first pose stays
+// (the gauge). Poses no edge or prior touches stay.
 std::vector<Eigen::Isometry3d> optimisePoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                  const std::vector<PoseGraphEdge>& edges,
-                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params);
+                                                 const std::vector<PosePrior>& priors, const PoseGraphParams& params,
+                                                 const std::vector<bool>& held = {});
 
 // How much the edges and the priors were trusted in the end.
 struct PoseGraphWeights {
@@ -59,9 +61,10 @@ struct PoseGraphWeights {
 // 6 degrees of freedom, so that a registration that slid along the row gives way to the rest.
 // Good sensor poses are then kept along the row, and poor ones corrected where the scans can
 // tell. Without priors, or with fewer than 3 edges between poses with priors, this is
-// optimisePoseGraph.
+// optimisePoseGraph. Poses marked in `held` stay as they are.
 std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
-                                                        const PoseGraphParams& params, PoseGraphWeights* weights = nullptr);
+                                                        const PoseGraphParams& params, PoseGraphWeights* weights = nullptr,
+                                                        const std::vector<bool>& held = {});
 
 }  // namespace kitchenmap

@@ -1071,6 +1071,7 @@ std::vector<PlanePiece> findVerticalPieces(const Cloud& cloud, const FrontParams
   pieces.inlier_distance = params.plane_distance;
   pieces.min_area = params.min_plane_area;
   pieces.seed = params.seed;
+  pieces.fit_largest_part = false;
   std::vector<PlanePiece> vertical;
   for (const Eigen::Vector3d& direction : wallDirections(cloud, params.up.normalized(), 4)) {
     pieces.direction = direction;

@@ -74,6 +74,15 @@ std::vector<std::vector<std::uint32_t>> connectedPieces(const Cloud& cloud, cons
   return pieces;
 }
 
+// The connected part of `points` with the most of them.
+std::vector<std::uint32_t> largestConnectedPart(const Cloud& cloud, const std::vector<std::uint32_t>& points,
+                                                const PlaneBasis& basis, double cell) {
+  std::vector<std::size_t> cells;
+  std::vector<std::vector<std::uint32_t>> parts = connectedPieces(cloud, points, basis, cell, cells);
+  if (parts.empty()) return {};
+  return *std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+}
+
 struct PlaneFit {
   bool ok = false;
   Eigen::Vector4d plane;
@@ -138,6 +147,7 @@ std::vector<PlanePiece> findPlanePieces(const Cloud& cloud, const PlanePiecePara
     std::vector<std::uint32_t> window;
     for (std::uint32_t i : remaining)
       if (std::abs(heights[i] - peak) <= std::max(2 * p.inlier_distance, p.max_band)) window.push_back(i);
+    if (p.fit_largest_part) window = largestConnectedPart(cloud, window, basis, p.cell);
     const PlaneFit fit = fitPlaneAlong(cloud, window, p, std::uint64_t(round));
     std::vector<std::uint32_t> on_plane, rest;
     for (std::uint32_t i : remaining) {

@@ -22,6 +22,11 @@ struct PlanePieceParams {
   double min_area = 0.06;          // square metres: smaller pieces are dropped
   int max_planes = 12;
   bool concave_boundary = false;   // also the pieces' concave outlines (costly on large pieces; tables need them)
+  // Fit each plane on the largest connected part of the points at its offset, not on all of them:
+  // a table and a board a few centimetres higher beside it share an offset window, and a plane
+  // across both tilts. Support surfaces need it; the fronts' vertical pieces measured worse with
+  // it (docs/benchmarks.md, stop 28).
+  bool fit_largest_part = true;
   std::uint64_t seed = 1;
 };
 

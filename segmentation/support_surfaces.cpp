@@ -51,6 +51,15 @@ Role roleOf(const Cloud& cloud, const std::vector<SupportSurface>& pieces, std::
   return s.height >= params.min_table_height && s.height <= params.max_table_height ? Role::table : Role::other;
 }
 
+// The mean of the piece's points moved onto its plane: where its height is read. A plane that
+// tilts a little reads another height far off, at the origin.
+Eigen::Vector3d centreOnPlane(const Cloud& cloud, const SupportSurface& s) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::uint32_t i : s.points) sum += cloud[i].getVector3fMap().cast<double>();
+  const Eigen::Vector3d mean = s.points.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sum / double(s.points.size()));
+  return mean - heightAbove(s, mean) * s.plane.head<3>();
+}
+
 }  // namespace
 
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& p) {
@@ -61,9 +70,9 @@ std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const Suppo
   for (PlanePiece& piece : findPlanePieces(cloud, pieces)) {
     SupportSurface s;
     s.plane = piece.plane;
-    s.height = -piece.plane[3];
     s.area = piece.area;
     s.points = std::move(piece.points);
+    s.height = pieces.direction.dot(centreOnPlane(cloud, s));
     s.polygon = std::move(piece.outline);
     s.boundary = std::move(piece.boundary);
     surfaces.push_back(std::move(s));
@@ -96,8 +105,8 @@ SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params
       if (pieces[i].area >= large && (!lowest || -pieces[i].plane[3] < -pieces[*lowest].plane[3])) lowest = i;
     scene.ground = pieces[*lowest].plane;
   }
-  const double ground_level = scene.ground ? -(*scene.ground)[3] : 0.0;
-  for (SupportSurface& s : pieces) s.height = -s.plane[3] - ground_level;
+  if (scene.ground)
+    for (SupportSurface& s : pieces) s.height = scene.ground->head<3>().dot(centreOnPlane(cloud, s)) + (*scene.ground)[3];
   // Every piece is judged against all the others before any is moved out.
   std::vector<Role> roles;
   for (std::size_t i = 0; i < pieces.size(); ++i) roles.push_back(roleOf(cloud, pieces, i, params));

@@ -26,7 +26,7 @@ struct SupportParams {
 
 struct SupportSurface {
   Eigen::Vector4d plane = Eigen::Vector4d(0, 0, 1, 0);  // unit normal along up, n.p + d = 0
-  double height = 0;                   // above the ground (or the plane's own offset when no ground)
+  double height = 0;                   // of its centre above the ground (or along up when no ground)
   double area = 0;                     // square metres covered
   std::vector<std::uint32_t> points;   // indices into the cloud
   std::vector<Eigen::Vector3d> polygon;  // convex outline, counter-clockwise seen from above (what stands inside)
@@ -46,8 +46,8 @@ inline double heightAbove(const SupportSurface& surface, const Eigen::Vector3d& 
   return surface.plane.head<3>().dot(p) + surface.plane[3];
 }
 
-// Needs normals. Every horizontal piece of at least min_area, by falling area (height: the
-// plane's offset along up).
+// Needs normals. Every horizontal piece of at least min_area, by falling area (height: its
+// centre's along up).
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& params);
 
 // Needs normals. `ground`: a known ground plane (else the lowest of the large pieces).

@@ -1,5 +1,6 @@
 // Multi-view registration: the pose graph on exact chains and on a row whose registrations or
 // sensor poses err, and whole sessions cut from a real fragment with known poses.
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -54,6 +55,23 @@ TEST(PoseGraph, ALoopSpreadsTheErrorOfOneBadEdge) {
   const auto solved = optimisePoseGraph(chained, edges, {}, PoseGraphParams{});
   EXPECT_LT(truth::rotationErrorDegrees(solved[3].matrix(), truth[3].matrix()),
             0.5 * truth::rotationErrorDegrees(chained[3].matrix(), truth[3].matrix()));
+}
+
+TEST(PoseGraph, AHeldPoseStaysAndTheOthersFollowIt) {
+  // Scan 1 held 2 cm and 1 degree off the chain's truth, the others started at the truth: they
+  // follow it along the exact edges, scan 0 too (no gauge is needed with a pose held).
+  const std::vector<Eigen::Isometry3d> truth = chain();
+  std::vector<PoseGraphEdge> edges;
+  for (std::size_t i = 1; i < truth.size(); ++i) edges.push_back({i, i - 1, truth[i - 1].inverse() * truth[i], Information::Identity()});
+  const Eigen::Isometry3d shift = pose(1, {0, 0, 1}, {0.02, 0, 0});
+  std::vector<Eigen::Isometry3d> initial = truth;
+  initial[1] = shift * truth[1];
+  const auto solved = optimisePoseGraph(initial, edges, {}, PoseGraphParams{}, {false, true, false, false});
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const Eigen::Matrix4d expected = (shift * truth[i]).matrix();
+    EXPECT_LT(truth::rotationErrorDegrees(solved[i].matrix(), expected), 1e-4) << i;
+    EXPECT_LT(truth::translationError(solved[i].matrix(), expected), 1e-5) << i;
+  }
 }
 
 TEST(PoseGraph, PriorsAloneAreKept) {
@@ -293,6 +311,26 @@ TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {
     EXPECT_LT((s.pose.translation() - s.entry.sensor_pose->translation()).norm(), 0.10) << s.entry.file;  // 2 prior sigmas
   }
   EXPECT_TRUE(r.open_model.has_value());
+}
+
+TEST(Merge, TheClosedStatesPosesDoNotDependOnTheOpenStatesScans) {
+  // The open-state scans see fronts that moved; they are placed against the closed state's scans
+  // without bending them, so the closed model comes out as it would without them.
+  test::ScratchDir dir;
+  simulateViews(dir, 160, 120, false, {0}, 4);
+  const Session both = readSession(dir.path());
+  Session closed = both;
+  closed.scans.erase(std::remove_if(closed.scans.begin(), closed.scans.end(),
+                                    [](const ScanEntry& e) { return e.state == FrontState::Open; }),
+                     closed.scans.end());
+  ASSERT_EQ(closed.scans.size(), 4u);
+  const MergeResult with_open = mergeSession(both, MergeParams{}), alone = mergeSession(closed, MergeParams{});
+  ASSERT_EQ(with_open.scans.size(), 8u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(with_open.scans[i].pose.isApprox(alone.scans[i].pose, 1e-9)) << i;
+  for (std::size_t i = 4; i < 8; ++i) {
+    EXPECT_EQ(with_open.scans[i].status, RegistrationStatus::Ok) << i;
+    EXPECT_LT((with_open.scans[i].pose.translation() - with_open.scans[i].entry.sensor_pose->translation()).norm(), 0.10) << i;
+  }
 }
 
 TEST(Merge, TrustedPosesFuseEachFrontStateIntoItsOwnModel) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/random.h"
 #include "segmentation/environment.h"
 
 namespace kitchenmap {
@@ -142,6 +143,25 @@ TEST(SupportSurfaces, ADoubledTopIsOneTableAndABoardUnderALargerTopIsAShelf) {
   EXPECT_NEAR(heights[1], 0.90, 0.005);
   ASSERT_EQ(scene.shelves.size(), 1u);
   EXPECT_NEAR(scene.shelves[0].height, 0.5, 0.005);
+}
+
+// A table top and, a metre off, a board 3 cm higher, both in 6 mm of noise: one window of
+// heights holds both, and a plane fitted across them tilts to pass through both and sits off
+// each. The table's plane comes from the table alone, and its height is read at the table.
+TEST(SupportSurfaces, ABoardBesideATableAtAnotherHeightDoesNotTiltTheTable) {
+  Cloud cloud;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  addRectangle(cloud, {0, 0, 0}, {4, 4, 0}, up);
+  addRectangle(cloud, {0.9, 1.6, 0.76}, {2.1, 2.4, 0.76}, up);
+  addRectangle(cloud, {3.0, 3.2, 0.79}, {3.6, 3.8, 0.79}, up);
+  Random random(7, 0);
+  for (Point& p : cloud) p.z += float(0.006 * random.gaussian());
+  const SupportScene scene = findSupportSurfaces(cloud, SupportParams{}, Eigen::Vector4d(0, 0, 1, 0));
+  ASSERT_FALSE(scene.tables.empty());
+  const SupportSurface& table = scene.tables.front();
+  EXPECT_NEAR(table.area, 1.2 * 0.8, 0.1);
+  EXPECT_LT(std::acos(std::min(1.0, table.plane.head<3>().dot(up))) * 180 / M_PI, 0.1);
+  EXPECT_NEAR(table.height, 0.76, 0.003);
 }
 
 }  // namespace

@@ -26,7 +26,15 @@ TEST(Segmentation, TheLaserScanTableStandsAbout68cmAboveTheFloor) {
   const SupportScene scene = findSupportSurfaces(data.cloud, p);
   ASSERT_TRUE(scene.ground.has_value());
   ASSERT_EQ(scene.tables.size(), 1u);
-  EXPECT_NEAR(scene.tables[0].height, 0.68, 0.02);
+  // The height is read at the top, as the mean of its points' distances from the floor's plane.
+  // Here that is 0.706 m; the README's ~0.68 m is the difference of the two planes' offsets,
+  // read at the sensor a metre away, and the table's plane tilts 1.1 degrees against the floor's.
+  double mean_height = 0;
+  for (std::uint32_t i : scene.tables[0].points)
+    mean_height += scene.ground->head<3>().dot(data.cloud[i].getVector3fMap().cast<double>()) + (*scene.ground)[3];
+  mean_height /= double(scene.tables[0].points.size());
+  EXPECT_NEAR(scene.tables[0].height, mean_height, 0.002);
+  EXPECT_NEAR(scene.tables[0].height, 0.68, 0.03);
   EXPECT_GT(scene.tables[0].area, 0.5);
   const auto objects = findObjectsOn(data.cloud, scene.tables, ObjectParams{});
   ASSERT_GE(objects.size(), 1u);
