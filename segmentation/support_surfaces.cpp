@@ -72,7 +72,8 @@ std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const Suppo
     s.plane = piece.plane;
     s.area = piece.area;
     s.points = std::move(piece.points);
-    s.height = pieces.direction.dot(centreOnPlane(cloud, s));
+    s.centre = centreOnPlane(cloud, s);
+    s.height = pieces.direction.dot(s.centre);
     s.polygon = std::move(piece.outline);
     s.boundary = std::move(piece.boundary);
     surfaces.push_back(std::move(s));
@@ -106,7 +107,7 @@ SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params
     scene.ground = pieces[*lowest].plane;
   }
   if (scene.ground)
-    for (SupportSurface& s : pieces) s.height = scene.ground->head<3>().dot(centreOnPlane(cloud, s)) + (*scene.ground)[3];
+    for (SupportSurface& s : pieces) s.height = scene.ground->head<3>().dot(s.centre) + (*scene.ground)[3];
   // Every piece is judged against all the others before any is moved out.
   std::vector<Role> roles;
   for (std::size_t i = 0; i < pieces.size(); ++i) roles.push_back(roleOf(cloud, pieces, i, params));

@@ -26,6 +26,7 @@ struct SupportParams {
 
 struct SupportSurface {
   Eigen::Vector4d plane = Eigen::Vector4d(0, 0, 1, 0);  // unit normal along up, n.p + d = 0
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // its points' mean, on its plane: where the height is read
   double height = 0;                   // of its centre above the ground (or along up when no ground)
   double area = 0;                     // square metres covered
   std::vector<std::uint32_t> points;   // indices into the cloud
