@@ -114,6 +114,7 @@ int train(TrainOptions& o) {
   ObjectModel model;
   model.features = o.features;
   model.classifier = makeClassifier(o.classifier, svm);
+  model.round_classes = roundClasses(meshes, o.sampling.normalisation);
   {
     Progress progress("train " + o.classifier, 1);
     model.classifier->train(set);
@@ -129,7 +130,7 @@ int train(TrainOptions& o) {
   writeObjectModel(o.out, model);
   if (!o.common.quiet) printConfusion(confusion);
   printFigures({{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
-                {"accuracy", confusion.accuracy()}, {"classifier", model.classifier->trainingReport()}},
+                {"round_classes", model.round_classes}, {"accuracy", confusion.accuracy()}, {"classifier", model.classifier->trainingReport()}},
                o.json);
   return kSuccess;
 }

@@ -9,11 +9,21 @@
 namespace kitchenmap {
 namespace {
 constexpr const char* kFormat = "kitchenmap-classifier/1";
+
+std::vector<std::string> roundClassesFromJson(const nlohmann::json& j, const std::string& path) {
+  std::vector<std::string> out;
+  if (!j.contains("round_classes")) return out;
+  const nlohmann::json& round = j["round_classes"];
+  if (!round.is_array() || !std::all_of(round.begin(), round.end(), [](const nlohmann::json& c) { return c.is_string(); }))
+    throw InputError(path, "round_classes is not a list of class names");
+  for (const auto& c : round) out.push_back(c.get<std::string>());
+  return out;
 }
+}  // namespace
 
 void writeObjectModel(const std::string& path, const ObjectModel& model) {
   const nlohmann::json j = {{"format", kFormat}, {"features", toJson(model.features)}, {"classifier", model.classifier->toJson()},
-                            {"training", model.training}};
+                            {"round_classes", model.round_classes}, {"training", model.training}};
   writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
 }
 
@@ -24,6 +34,7 @@ ObjectModel readObjectModel(const std::string& path) {
   ObjectModel m;
   m.features = featureParamsFromJson(j["features"], path);
   m.classifier = readClassifier(j["classifier"], path);
+  m.round_classes = roundClassesFromJson(j, path);
   m.training = j.value("training", nlohmann::json::object());
   return m;
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,9 @@ namespace kitchenmap {
 struct ObjectModel {
   FeatureParams features;
   std::unique_ptr<Classifier> classifier;
+  // Classes whose training meshes are mostly round (training.h): their objects' axes are found
+  // from the side seen. Empty in models written before they were recorded.
+  std::vector<std::string> round_classes;
   nlohmann::json training = nlohmann::json::object();  // meshes, samples, figures, confusion matrix
 };
 

@@ -1,6 +1,7 @@
 #include "classification/training.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -73,6 +74,35 @@ LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams&
       set.groups.push_back(int(i));
     }
   return set;
+}
+
+bool isRoundMesh(const sim::TriangleMesh& mesh, const RoundOutlineParams& params) {
+  const double sin_side = 0.5;  // normals within 30 degrees of horizontal face sideways
+  const double area_per_point = 0.005 * 0.005;
+  std::vector<SidePoint> side;
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    const double area = cross.norm() / 2;
+    if (!(area > 0) || std::abs(cross.z()) >= sin_side * cross.norm()) continue;
+    const Eigen::Vector3d centre = (a + b + c) / 3;
+    const SidePoint p{centre.head<2>(), cross.head<2>().normalized(), centre.z()};
+    side.insert(side.end(), std::max<std::size_t>(1, std::size_t(std::lround(area / area_per_point))), p);
+  }
+  return roundOutline(side, params).has_value();
+}
+
+std::vector<std::string> roundClasses(const std::vector<MeshFile>& meshes, const sim::MeshNormalisation& normalisation) {
+  std::map<std::string, std::pair<int, int>> round_of;  // class -> (round meshes, meshes)
+  for (const MeshFile& m : meshes) {
+    auto& [round, all] = round_of[m.cls];
+    round += isRoundMesh(sim::readMeshStanding(m.path, normalisation));
+    ++all;
+  }
+  std::vector<std::string> out;
+  for (const auto& [cls, count] : round_of)
+    if (2 * count.first > count.second) out.push_back(cls);
+  return out;
 }
 
 }  // namespace kitchenmap

@@ -10,6 +10,7 @@
 #include "classification/classifiers.h"
 #include "classification/mesh_sampling.h"
 #include "classification/object_features.h"
+#include "core/round_outline.h"
 #include "simulation/mesh_io.h"
 
 namespace kitchenmap {
@@ -35,5 +36,13 @@ struct SampleParams {
 // (sorted class names). Parallel over meshes; deterministic for the seed.
 LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams& sampling, const FeatureParams& features,
                         int threads = 0);
+
+// Whether a mesh standing upright is round (core/round_outline.h) over its side faces, each
+// counted by its area: an object of its class seen by a noisy sensor has its axis found from the
+// side seen (object_extent.h).
+bool isRoundMesh(const sim::TriangleMesh& mesh, const RoundOutlineParams& params = {});
+
+// The classes of which more than half the meshes are round, sorted.
+std::vector<std::string> roundClasses(const std::vector<MeshFile>& meshes, const sim::MeshNormalisation& normalisation);
 
 }  // namespace kitchenmap

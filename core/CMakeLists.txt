@@ -26,6 +26,7 @@ add_library(kitchenmap_core
   progress.cpp
   session.cpp
   voxel_reduction.cpp
+  round_outline.cpp
   weighted_ransac.cpp
   xyz_io.cpp
 )

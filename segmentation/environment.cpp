@@ -62,7 +62,7 @@ EnvironmentModel modelEnvironment(const CloudData& model, const EnvironmentParam
     markCounters(m.tables, m.fronts, m.up);
   }
   const std::vector<char> at_walls = pointsAtWalls(cloud, m.walls, m.up, params.walls);
-  m.objects = findObjectsOn(cloud, m.tables, params.objects, params.threads, at_walls);
+  m.objects = findObjectsOn(cloud, m.tables, params.objects, params.threads, at_walls, views, params.viewpoints);
   if (m.ground && !params.tabletop)
     m.obstacles = findObstacles(cloud, *m.ground, {m.tables, m.shelves, m.fronts, m.objects, at_walls}, params.obstacles,
                                 params.threads);

@@ -23,6 +23,9 @@ struct EnvironmentParams {
   bool tabletop = false;      // a single table-top view: up is the dominant plane's normal, which is the table
   SupportParams support;      // support.up: the up direction otherwise
   std::optional<Eigen::Vector4d> ground;  // a known ground plane (unit normal up); else the lowest large horizontal piece
+  // The sensors of the scans fused into the model, where known (with the model's `views`): what
+  // they could not have seen below an object tells that it stands (tabletop_objects.h).
+  std::vector<Viewpoint> viewpoints;
   FrontParams fronts;
   ArticulationParams articulation;
   ObjectParams objects;

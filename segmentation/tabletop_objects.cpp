@@ -9,6 +9,7 @@
 #include "segmentation/clusters.h"
 #include "segmentation/concave_split.h"
 #include "segmentation/flat_objects.h"
+#include "segmentation/line_of_sight.h"
 #include "segmentation/object_extent.h"
 #include "segmentation/plane_pieces.h"
 
@@ -128,6 +129,27 @@ bool hidesTheSurfaceUnderIt(const Cloud& cloud, const SupportSurface& surface, c
   return expected_under >= double(params.min_points) && double(under) < params.hidden_surface_share * expected_under;
 }
 
+// Whether the space between a cluster and the surface lay outside the sensors' fields of view:
+// of the points halfway down below its lowest points, most were out of view (line_of_sight.h).
+// Where they were hidden behind something in front, it is not told: that may be the object's own
+// front, as a bowl's front rim hides the foot of its back wall, seen on its own.
+bool footOutOfView(const LineOfSight& sight, const StandingSpace& space, const std::vector<std::uint32_t>& cluster,
+                   const SupportSurface& surface, double lowest, double min_height, const ObjectParams& params) {
+  const Eigen::Vector3d up = surface.plane.head<3>();
+  std::vector<std::uint32_t> bottom;
+  for (std::uint32_t k : cluster)
+    if (space.height[k] <= lowest + params.cluster_distance) bottom.push_back(k);
+  const std::size_t stride = std::max<std::size_t>(1, bottom.size() / 16);
+  const double halfway = (lowest + min_height) / 2;
+  std::size_t tried = 0, out_of_view = 0;
+  for (std::size_t j = 0; j < bottom.size(); j += stride, ++tried) {
+    const std::uint32_t k = bottom[j];
+    const Eigen::Vector3d below = space.above[k].getVector3fMap().cast<double>() - (space.height[k] - halfway) * up;
+    out_of_view += sight.sightOf(below) == LineOfSight::Sight::OutOfView;
+  }
+  return 2 * out_of_view > tried;
+}
+
 }  // namespace
 
 ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface) {
@@ -145,8 +167,16 @@ ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, 
 }
 
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
-                                           const ObjectParams& params, int threads, const std::vector<char>& taken) {
+                                           const ObjectParams& params, int threads, const std::vector<char>& taken,
+                                           const std::vector<std::uint64_t>& views, const std::vector<Viewpoint>& viewpoints) {
   std::vector<ObjectCandidate> objects;
+  std::unique_ptr<LineOfSight> sight;  // built for the first cluster that needs it
+  const auto footIsOutOfView = [&](const StandingSpace& space, const std::vector<std::uint32_t>& cluster, std::size_t s,
+                                    double lowest, double min_height) {
+    if (viewpoints.empty() || views.size() != cloud.size()) return false;
+    if (!sight) sight = std::make_unique<LineOfSight>(cloud, views, viewpoints, params.cluster_distance);
+    return footOutOfView(*sight, space, cluster, surfaces[s], lowest, min_height, params);
+  };
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
     // Where the surface ends and what stands on it begins: its noise, within [lowest_min_height,
     // min_height]. A fixed 3 cm loses every plate and the bottom of every object; a band as thin
@@ -164,10 +194,12 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       for (std::uint32_t k : cluster) lowest = std::min(lowest, space.height[k]);
       const std::size_t beyond = std::count_if(cluster.begin(), cluster.end(), [&](std::uint32_t k) { return space.beyond[k]; });
       // Floating: not standing on the surface, unless its foot is as unseen as the surface
-      // under it (beyond the outline, or hidden by the object itself).
+      // under it (beyond the outline, or hidden by the object itself), or the space below it lay
+      // outside the sensors' fields of view.
       const bool mostly_beyond = 2 * beyond > cluster.size();
       if (lowest > (mostly_beyond ? params.edge_contact_distance : params.contact_distance) &&
-          !hidesTheSurfaceUnderIt(cloud, surfaces[s], space, cluster, params))
+          !hidesTheSurfaceUnderIt(cloud, surfaces[s], space, cluster, params) &&
+          !footIsOutOfView(space, cluster, s, lowest, min_height))
         continue;
       if (beyond > 0 && continuesBelow(space, under.get(), cluster, surfaces[s], params)) continue;
       for (const auto& part : splitAtConcaveFolds(space.above, cluster, params.split))

@@ -11,6 +11,7 @@
 
 #include "core/cloud.h"
 #include "segmentation/concave_split.h"
+#include "segmentation/line_of_sight.h"
 #include "segmentation/object_extent.h"
 #include "segmentation/support_surfaces.h"
 
@@ -61,8 +62,12 @@ struct ObjectCandidate {
 ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface);
 
 // `taken` (empty, or one flag per point): points that are known to be something else (a wall
-// behind a counter), which no object holds.
+// behind a counter), which no object holds. `views` (one scan bitmask per point, CloudData) and
+// `viewpoints`, where known: a cluster that does not reach down to the surface then also stands
+// on it when the space below it lay outside the sensors' fields of view (line_of_sight.h).
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
-                                           const ObjectParams& params, int threads = 0, const std::vector<char>& taken = {});
+                                           const ObjectParams& params, int threads = 0, const std::vector<char>& taken = {},
+                                           const std::vector<std::uint64_t>& views = {},
+                                           const std::vector<Viewpoint>& viewpoints = {});
 
 }  // namespace kitchenmap

@@ -1,5 +1,6 @@
 #include "semantic_map/map_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -98,15 +99,25 @@ Cloud pointsOf(const Cloud& model, const ObjectCandidate& object) {
   return points;
 }
 
+// A round class's object seen too noisily for its axis to show takes the axis from the side seen.
+void placeRoundObject(const MapResult& r, const MapParams& params, ObjectCandidate& o) {
+  const ObjectExtent extent = objectExtent(r.merged.model.cloud, o.points, r.environment.tables[o.surface].plane,
+                                           params.environment.objects.extent, KnownShape::Round);
+  o.centroid = extent.centre;
+  o.bbox = extent.bbox;
+}
+
 void classifyObjects(MapResult& r, const MapParams& params) {
   if (params.object_model.empty()) return;
   const ObjectModel model = readObjectModel(params.object_model);
-  for (const ObjectCandidate& o : r.environment.objects) {
+  const auto& round = model.round_classes;
+  for (ObjectCandidate& o : r.environment.objects) {
     // The object's height from the surface under it, where up is the model's z.
     const Eigen::Vector4d& plane = r.environment.tables[o.surface].plane;  // n.p + d = 0
     std::optional<double> support_z;
     if (std::abs(plane.z()) > 0.9) support_z = -(plane.x() * o.centroid.x() + plane.y() * o.centroid.y() + plane[3]) / plane.z();
     r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o), support_z));
+    if (std::find(round.begin(), round.end(), r.object_classes.back().best()) != round.end()) placeRoundObject(r, params, o);
   }
 }
 
@@ -267,6 +278,11 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
   environment.seed = params.seed;
   environment.threads = params.threads;
   if (r.merged.world_frame && session.ground_plane) environment.ground = session.ground_plane;
+  for (std::size_t k = 0; k < r.merged.scans.size(); ++k) {
+    const MergedScan& s = r.merged.scans[k];
+    if (s.status == RegistrationStatus::Ok && s.entry.state != FrontState::Open)
+      environment.viewpoints.push_back({s.pose.translation(), std::uint64_t(1) << (k % 64)});
+  }
   const CloudData* open = r.merged.open_model ? &*r.merged.open_model : nullptr;
   timed(r, "environment modelling", [&] { r.environment = modelEnvironment(r.merged.model, environment, open); });
   timed(r, "object classification", [&] { classifyObjects(r, params); });

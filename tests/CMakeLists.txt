@@ -19,6 +19,7 @@ add_executable(test_core
   core/test_outlier_removal.cpp
   core/test_pca_alignment.cpp
   core/test_plane_projection.cpp
+  core/test_round_outline.cpp
   core/test_session.cpp
   core/test_statistics.cpp
   core/test_voxel_reduction.cpp

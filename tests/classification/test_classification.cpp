@@ -203,8 +203,10 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   model.features = features;
   model.classifier = makeSvmClassifier(svm);
   model.classifier->train(set);
+  model.round_classes = roundClasses(findTrainingMeshes({dir.path()}), sampling.normalisation);
   writeObjectModel(dir.file("model.json"), model);
   const ObjectModel loaded = readObjectModel(dir.file("model.json"));
+  EXPECT_EQ(loaded.round_classes, model.round_classes);
   // Unseen shapes, seen from one side.
   for (const char* cls : {"plate", "bottle"}) {
     Random random(1234, cls[0]);
@@ -216,6 +218,31 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   }
   test::writeText(dir.file("other.json"), "{\"format\": \"something-else\"}");
   EXPECT_THROW(readObjectModel(dir.file("other.json")), InputError);
+  std::string text = test::readText(dir.file("model.json"));
+  text.replace(text.find("\"round_classes\":["), 17, "\"round_classes\":7,\"unused\":[");
+  test::writeText(dir.file("bad.json"), text);
+  EXPECT_THROW(readObjectModel(dir.file("bad.json")), InputError);
+}
+
+// Round as the object stage takes it (core/round_outline.h): the sides lie round one upright
+// axis. Cans are; bowls mostly (20 drawn: 20 cans and 18 bowls round); no box is. The real soup
+// can and bowl are; the cracker box and the mustard bottle (flattened) are not.
+TEST(Training, CansAndBowlsAreRoundBoxesAreNot) {
+  int cans = 0, bowls = 0, boxes = 0;
+  for (int k = 0; k < 20; ++k) {
+    Random random(5, std::uint64_t(k));
+    cans += isRoundMesh(sim::makeKitchenware("can", random));
+    bowls += isRoundMesh(sim::makeKitchenware("bowl", random));
+    boxes += isRoundMesh(sim::makeKitchenware("box", random));
+  }
+  EXPECT_EQ(cans, 20);
+  EXPECT_GE(bowls, 16);
+  EXPECT_EQ(boxes, 0);
+  const auto real = [](const std::string& file) { return isRoundMesh(sim::readMeshStanding(test::sharedData("meshes/" + file))); };
+  EXPECT_TRUE(real("can/005_tomato_soup_can.obj"));
+  EXPECT_TRUE(real("bowl/evo_bowl.obj"));
+  EXPECT_FALSE(real("box/003_cracker_box.obj"));
+  EXPECT_FALSE(real("bottle/006_mustard_bottle.obj"));
 }
 
 }  // namespace

@@ -33,6 +33,8 @@ struct ViewOptions {
   double range_noise = 0.001;   // metres
   double normal_radius = 0.01;  // metres
   int ray_stride = 1;           // every this many rays across and down
+  int lowest_row = 250;         // rays further down than this many steps from the middle are out of view
+  bool sensor_known = false;    // the object stage is told where the sensor was (line_of_sight.h)
 };
 
 // A 60 x 60 cm table top at 0.75 m under the given objects, seen as `options` say, and the
@@ -49,7 +51,7 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   const double angle = 0.0012;  // radians between rays
   const sim::Raycaster caster(scene);
   TableView view;
-  for (int j = -250; j <= 250; j += options.ray_stride)
+  for (int j = -250; j <= options.lowest_row; j += options.ray_stride)
     for (int i = -350; i <= 350; i += options.ray_stride) {
       const Eigen::Vector3d ray = (forward + right * (i * angle) + down * (j * angle)).normalized();
       const auto hit = caster.cast(eye, ray, 3.0);
@@ -69,7 +71,9 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   table.plane = Eigen::Vector4d(0, 0, 1, -0.75);
   const double front = options.outline_front;
   table.polygon = {{-0.3, front, 0.75}, {0.3, front, 0.75}, {0.3, 0.3, 0.75}, {-0.3, 0.3, 0.75}};
-  view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{});
+  const std::vector<std::uint64_t> views(options.sensor_known ? view.cloud.size() : 0, 1);
+  const std::vector<Viewpoint> sensor = {{eye, 1}};
+  view.objects = findObjectsOn(view.cloud, {table}, ObjectParams{}, 0, {}, views, options.sensor_known ? sensor : std::vector<Viewpoint>{});
   return view;
 }
 
@@ -233,6 +237,48 @@ TEST(TabletopObjects, AnObjectsCentreIsTheMiddleOfTheWholeNotOfWhatIsSeen) {
       EXPECT_NEAR(o.bbox.sizes().x(), 0.07, 0.006);
     }
   }
+}
+
+// A long box turned 30 degrees shows the sensor two faces meeting at a corner, and their points
+// lie close to a circle wider than the box, about a centre 13 cm off the box's. Their normals do
+// not point away from that centre, as a round object's would, so the box keeps the middle of its
+// footprint (0.24 x 0.10 m turned 30 degrees: 0.258 m along x).
+TEST(TabletopObjects, ABoxSeenAtACornerIsNotTakenForARoundObject) {
+  Random random(19, 0);
+  sim::TriangleMesh turned;
+  turned.append(sim::makeBox({0.24, 0.10, 0.24}), Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ())), 0);
+  const Eigen::Vector3d box(0.0, 0.05, 0.87);
+  const TableView view = viewOfTable({{turned, box}}, random);
+  expectOneObjectPerPlacedObject(view, 1);
+  EXPECT_LT((view.objects[0].centroid - box).head<2>().norm(), 0.01);
+  EXPECT_NEAR(view.objects[0].bbox.sizes().x(), 0.258, 0.01);
+}
+
+// A sensor close to the table looks down at it steeply, and the table's front strip lies below
+// its field of view: the outline found begins 2 cm behind the middle. A bottle standing on the
+// strip shows only its upper part, from 12 cm up, which is more than an object beyond the outline
+// may float. Told where the sensor was, the object stage finds that no ray looked below the
+// bottle, and it stands; a board floating as high above the strip, with the table seen through
+// the space below it, still floats.
+TEST(TabletopObjects, ABottleWhoseFootIsOutOfViewStandsABoardSeenThroughBelowFloats) {
+  Random random(20, 0);
+  ViewOptions cut;
+  cut.eye = Eigen::Vector3d(0, -0.45, 1.6);
+  cut.outline_front = 0.02;
+  const Eigen::Vector3d target(0, 0, 0.8), edge(0, cut.outline_front, 0.75);
+  const double below_middle = std::acos((target - cut.eye).normalized().dot((edge - cut.eye).normalized()));
+  cut.lowest_row = int(below_middle / 0.0012);
+  const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> bottle = {{sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}};
+  const TableView unknown = viewOfTable(bottle, random, cut);
+  EXPECT_TRUE(unknown.objects.empty());
+  cut.sensor_known = true;
+  const TableView known = viewOfTable(bottle, random, cut);
+  ASSERT_EQ(known.objects.size(), 1u);
+  EXPECT_NEAR(known.objects[0].centroid.z(), 0.75 + 0.14, 0.01);
+  ViewOptions seen = cut;
+  seen.lowest_row = 250;
+  const TableView board = viewOfTable({{sim::makeBox({0.20, 0.06, 0.01}), {0.1, -0.05, 0.89}}}, random, seen);
+  EXPECT_TRUE(board.objects.empty());
 }
 
 }  // namespace
