@@ -11,8 +11,7 @@ namespace kitchenmap {
 Cloud sampleSurface(const sim::TriangleMesh& mesh, double step, double noise, Random& random) {
   Cloud out;
   for (const Eigen::Vector3i& f : mesh.faces) {
-    const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    const auto [a, b, c, cross] = sim::faceOf(mesh, f);
     const double area = cross.norm() / 2;
     if (!(area > 0)) continue;
     const Eigen::Vector3d normal = cross.normalized();

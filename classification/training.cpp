@@ -81,12 +81,11 @@ bool isRoundMesh(const sim::TriangleMesh& mesh, const RoundOutlineParams& params
   const double area_per_point = 0.005 * 0.005;
   std::vector<SidePoint> side;
   for (const Eigen::Vector3i& f : mesh.faces) {
-    const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    const double area = cross.norm() / 2;
-    if (!(area > 0) || std::abs(cross.z()) >= sin_side * cross.norm()) continue;
-    const Eigen::Vector3d centre = (a + b + c) / 3;
-    const SidePoint p{centre.head<2>(), cross.head<2>().normalized(), centre.z()};
+    const sim::Face face = sim::faceOf(mesh, f);
+    const double area = face.area();
+    if (!(area > 0) || std::abs(face.cross.z()) >= sin_side * face.cross.norm()) continue;
+    const Eigen::Vector3d centre = (face.a + face.b + face.c) / 3;
+    const SidePoint p{centre.head<2>(), face.cross.head<2>().normalized(), centre.z()};
     side.insert(side.end(), std::max<std::size_t>(1, std::size_t(std::lround(area / area_per_point))), p);
   }
   return roundOutline(side, params).has_value();

@@ -13,6 +13,13 @@ void TriangleMesh::append(const TriangleMesh& other, const Eigen::Isometry3d& po
   }
 }
 
+Face faceOf(const TriangleMesh& mesh, const Eigen::Vector3i& face) {
+  const Eigen::Vector3d& a = mesh.vertices[std::size_t(face[0])];
+  const Eigen::Vector3d& b = mesh.vertices[std::size_t(face[1])];
+  const Eigen::Vector3d& c = mesh.vertices[std::size_t(face[2])];
+  return {a, b, c, (b - a).cross(c - a)};
+}
+
 TriangleMesh makeBox(const Eigen::Vector3d& extents) {
   TriangleMesh m;
   const Eigen::Vector3d h = extents / 2;

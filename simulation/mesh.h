@@ -17,6 +17,14 @@ struct TriangleMesh {
   void append(const TriangleMesh& other, const Eigen::Isometry3d& pose, int part);
 };
 
+// A face's corners and the cross product of its edges: normal to it (right-handed in the order
+// of its corners) and twice its area long.
+struct Face {
+  Eigen::Vector3d a, b, c, cross;
+  double area() const { return cross.norm() / 2; }
+};
+Face faceOf(const TriangleMesh& mesh, const Eigen::Vector3i& face);
+
 // A box of the given full extents, centred at the origin, outward-facing triangles.
 TriangleMesh makeBox(const Eigen::Vector3d& extents);
 // A closed cylinder around z from z = 0 to `height`; `top_radius` != `radius` makes a frustum.

@@ -13,11 +13,10 @@ class MeshSurface : public AnalyticSurface {
   MeshSurface(const TriangleMesh& mesh, std::string name) : name_(std::move(name)) {
     double total = 0;
     for (const Eigen::Vector3i& f : mesh.faces) {
-      const Eigen::Vector3d a = mesh.vertices[std::size_t(f[0])], b = mesh.vertices[std::size_t(f[1])],
-                            c = mesh.vertices[std::size_t(f[2])];
-      const double area = 0.5 * (b - a).cross(c - a).norm();
+      const Face face = faceOf(mesh, f);
+      const double area = face.area();
       if (!(area > 0)) continue;  // degenerate faces carry no surface
-      corners_.push_back({a, b, c});
+      corners_.push_back({face.a, face.b, face.c});
       triangles_.push_back(cgalTriangle(mesh, f));
       total += area;
       cumulative_.push_back(total);
