@@ -33,11 +33,10 @@ struct ObjectParams {
   double hidden_surface_share = 0.1;
   double hidden_surface_ring = 0.03;  // metres
   // Metres beyond the surface's outline that objects may stand (a sensor looking across a table
-  // misses its front strip: in simulated sessions up to 46 cm of it), unless they go on below
-  // the surface there, down to under_depth. An object mostly beyond it may begin up to
-  // edge_contact_distance high, or higher where the space below it lay out of every sensor's
-  // view: its foot is as unseen as the strip.
-  double edge_margin = 0.35;
+  // misses its front strip), unless they go on below the surface there, down to under_depth.
+  // An object mostly beyond it may begin up to edge_contact_distance high: its foot is as unseen
+  // as the strip.
+  double edge_margin = 0.10;
   double under_depth = 0.30;
   double edge_contact_distance = 0.10;
   double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
