@@ -77,7 +77,7 @@ LabelledSet trainingSet(const std::vector<MeshFile>& meshes, const SampleParams&
 }
 
 bool isRoundMesh(const sim::TriangleMesh& mesh, const RoundOutlineParams& params) {
-  const double sin_side = 0.5;  // normals within 30 degrees of horizontal face sideways
+  const double sin_side = std::sin(params.side_angle * M_PI / 180);
   const double area_per_point = 0.005 * 0.005;
   std::vector<SidePoint> side;
   for (const Eigen::Vector3i& f : mesh.faces) {

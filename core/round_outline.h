@@ -27,6 +27,7 @@ struct RoundAxis {
 };
 
 struct RoundOutlineParams {
+  double side_angle = 30;             // degrees off horizontal: a point's normal facing sideways (a side point)
   double slice_height = 0.01;         // metres: one radius per slice this tall
   std::size_t min_side_points = 20;
   double max_residual_share = 0.15;   // RMS distance of the side points to their slice's circle, over its radius

@@ -10,7 +10,7 @@ ObjectExtent objectExtent(const Cloud& cloud, const std::vector<std::uint32_t>& 
                           const ExtentParams& params, KnownShape shape) {
   const Eigen::Vector3d up = plane.head<3>();
   const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u), origin = -plane[3] * up;
-  const double sin_side = std::sin(params.side_angle * M_PI / 180);
+  const double sin_side = std::sin(params.round.side_angle * M_PI / 180);
   const auto at = [&](const Eigen::Vector2d& q, double h) -> Eigen::Vector3d { return origin + q.x() * u + q.y() * v + h * up; };
   ObjectExtent e;
   Eigen::AlignedBox2d footprint;

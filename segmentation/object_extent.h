@@ -18,8 +18,7 @@
 namespace kitchenmap {
 
 struct ExtentParams {
-  double side_angle = 30;  // degrees off horizontal: a point's normal facing sideways
-  RoundOutlineParams round;
+  RoundOutlineParams round;  // its side_angle tells the points on the object's sides
 };
 
 struct ObjectExtent {
