@@ -15,6 +15,7 @@ namespace {
 struct RegisterOptions {
   std::string source, target, init, out;
   bool json = false;
+  bool sensor_frames = false;
   RegistrationParams registration;
   CommonOptions common;
 };
@@ -29,6 +30,8 @@ void addRegisterCommand(CLI::App& app, Run& run) {
   sub->add_option("--init", o->init, "4x4 start transform (SRC -> TGT); without it the start is searched for");
   sub->add_option("--out", o->out, "Write the 4x4 result here, only when the status is ok");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
+  sub->add_flag("--sensor-frames", o->sensor_frames,
+                "Both clouds are scans in their sensor's frame (sensor at the origin): enables the slide search");
   addRegistrationOptions(*sub, o->registration);
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
@@ -39,7 +42,7 @@ void addRegisterCommand(CLI::App& app, Run& run) {
     if (!o->init.empty()) init = readTransformFile(o->init);
     const CloudData source = readCloud(o->source);
     const CloudData target = readCloud(o->target);
-    const RegistrationResult r = registerClouds(source, target, p, init);
+    const RegistrationResult r = registerClouds(source, target, p, init, o->sensor_frames);
     const bool ok = r.status == RegistrationStatus::Ok;
     if (ok && !o->out.empty()) writeTransformFile(o->out, r.transform);
     if (o->json) {

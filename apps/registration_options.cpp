@@ -35,6 +35,11 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
             {{"auto", InitialisationKind::Auto}, {"pca", InitialisationKind::Pca}, {"global", InitialisationKind::Global},
              {"none", InitialisationKind::None}},
             "Start when no pose is known: auto (PCA, then FPFH global alignment when poor), pca, global, none")->group(g);
+  sub.add_option("--slide-search", p.slide_search_share, "After ICP, for scans in their sensor frames (merge, map; register --sensor-frames) without both sensor poses: search for a slide along the least fixed direction up to this share of the source's extent each way, told by what each sensor saw through (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str()->group(g);
+  sub.add_option("--min-slide", p.min_slide_in_voxels, "Slide search: from this far, in voxels (nearer is left to ICP)")->check(CLI::NonNegativeNumber)->capture_default_str()->group(g);
+  sub.add_option("--seen-through-weight", p.seen_through_weight, "Slide search: a pose scores its overlap less this times the share of points the other sensor saw beyond")->check(CLI::NonNegativeNumber)->capture_default_str()->group(g);
+  sub.add_option("--seen-through-tolerance", p.seen_through_tolerance_in_voxels, "Slide search: a point is seen through where the other sensor saw this far beyond it, in voxels")->check(CLI::PositiveNumber)->capture_default_str()->group(g);
+  sub.add_option("--min-seen-through-drop", p.min_seen_through_drop, "Slide search: a shift replaces ICP's pose when its share seen through is this much smaller")->check(CLI::NonNegativeNumber)->capture_default_str()->group(g);
   sub.add_option("--voxel", p.voxel, "Resolution in metres: model reduction voxel, unit of the other distances (0: from the data)")->capture_default_str()->group(g);
   sub.add_option("--max-model-points", p.max_model_points, "Automatic voxel: coarsen until the model holds about this many points")->capture_default_str()->group(g);
   sub.add_option("--normal-neighbours", p.normal_neighbours, "Neighbours for normals and curvature")->capture_default_str()->group(g);

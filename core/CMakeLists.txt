@@ -12,6 +12,7 @@ add_library(kitchenmap_core
   features.cpp
   json_file.cpp
   knn.cpp
+  line_of_sight.cpp
   matrix_io.cpp
   normals.cpp
   outlier_removal.cpp
@@ -24,9 +25,9 @@ add_library(kitchenmap_core
   polygon.cpp
   pose_json.cpp
   progress.cpp
+  round_outline.cpp
   session.cpp
   voxel_reduction.cpp
-  round_outline.cpp
   weighted_ransac.cpp
   xyz_io.cpp
 )

@@ -34,6 +34,17 @@ std::optional<Eigen::Matrix4d> startFor(const Session& session, std::size_t i, s
   return std::nullopt;
 }
 
+// The registration of scan i onto scan j. With both sensor poses known the start is near and
+// the pose graph weighs the priors, so the slide search is off: from sensor poses it found
+// slides that were not there (docs/benchmarks.md, issue 8).
+RegistrationResult registerScanOnto(const Session& session, std::size_t i, std::size_t j,
+                                    const std::vector<PreparedCloudPtr>& prepared, const MergeParams& params,
+                                    const std::optional<Eigen::Matrix4d>& start) {
+  RegistrationParams registration = params.registration;
+  if (session.scans[i].sensor_pose && session.scans[j].sensor_pose) registration.slide_search_share = 0;
+  return registerPrepared(*prepared[i], *prepared[j], registration, start);
+}
+
 // Registers scan i against its earlier neighbours; returns its edges and best attempt.
 std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size_t i,
                                                const std::vector<PreparedCloudPtr>& prepared,
@@ -47,7 +58,7 @@ std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size
     const auto start = startFor(session, i, j, poses, estimate_i);
     // Once scan i is placed, a neighbour that it barely overlaps is not worth a registration.
     if (estimate_i && overlapAt(*prepared[i], *prepared[j], *start, params.registration) < params.min_start_overlap) continue;
-    const RegistrationResult r = registerPrepared(*prepared[i], *prepared[j], params.registration, start);
+    const RegistrationResult r = registerScanOnto(session, i, j, prepared, params, start);
     attempts.push_back({r, j});
     if (r.status == RegistrationStatus::Ok && !estimate_i) estimate_i = poses[j] * Eigen::Isometry3d(r.transform);
   }
@@ -56,7 +67,7 @@ std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size
 
 // Once scan i is placed, the earlier scans beyond its neighbours that it overlaps most (a loop
 // back to where the path began), at most `loop_closures` of them, registered from the estimate.
-std::vector<Attempt> closeLoops(std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
+std::vector<Attempt> closeLoops(const Session& session, std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
                                 const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
                                 const MergeParams& params, const Eigen::Isometry3d& estimate_i) {
   const std::size_t end = i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
@@ -70,8 +81,7 @@ std::vector<Attempt> closeLoops(std::size_t i, const std::vector<PreparedCloudPt
   if (candidates.size() > std::size_t(params.loop_closures)) candidates.resize(std::size_t(params.loop_closures));
   std::vector<Attempt> attempts;
   for (const auto& [overlap, j] : candidates)
-    attempts.push_back({registerPrepared(*prepared[i], *prepared[j], params.registration,
-                                         (poses[j].inverse() * estimate_i).matrix()), j});
+    attempts.push_back({registerScanOnto(session, i, j, prepared, params, (poses[j].inverse() * estimate_i).matrix()), j});
   return attempts;
 }
 
@@ -100,7 +110,7 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
     // Without an estimate yet, the scans beyond the neighbours are sought from the sensor pose:
     // a second pass (the open state) starts again where the path began, far from its predecessors.
     const bool placed = estimate.has_value();
-    const std::vector<Attempt> loops = closeLoops(i, prepared, merged, poses, params, placed ? *estimate : *sensor_pose);
+    const std::vector<Attempt> loops = closeLoops(session, i, prepared, merged, poses, params, placed ? *estimate : *sensor_pose);
     for (const Attempt& a : loops)
       if (!estimate && isOk(a.result)) estimate = poses[a.neighbour] * Eigen::Isometry3d(a.result.transform);
     attempts.insert(attempts.end(), loops.begin(), loops.end());
@@ -219,7 +229,7 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
   for (std::size_t i = 0; i < n; ++i) {
     const Scan scan = loadScan(session.scans[i]);
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
-    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration);
+    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration, Eigen::Vector3f::Zero(), true);
     if (const auto& sensor_pose = session.scans[i].sensor_pose)
       priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)

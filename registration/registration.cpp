@@ -4,9 +4,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
 
 #include "core/features.h"
 #include "core/knn.h"
+#include "core/line_of_sight.h"
 #include "core/normals.h"
 #include "core/plane_projection.h"
 #include "core/pca_alignment.h"
@@ -23,6 +27,7 @@ struct PreparedCloud {
   double coarse_spacing = 0;        // median point spacing of `coarse`
   bool color = false;
   std::unique_ptr<KnnIndex> index;  // over `points`
+  std::unique_ptr<LineOfSight> sight;  // what its sensor saw, when known: for telling a pose it contradicts
 };
 
 namespace {
@@ -154,8 +159,33 @@ struct Start {
   std::string name;
 };
 
+// Points sampled for the cheap figures of a pose; the slide search's coarse pass samples a
+// quarter of them, as it scores hundreds of poses per registration.
+constexpr std::size_t kOverlapSamples = 2000;
+constexpr std::size_t kSeenThroughSamples = 2 * kOverlapSamples;
+constexpr std::size_t kCoarseSamples = kOverlapSamples / 4;
+
 double overlapOf(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& t, double distance) {
-  return overlapShare(source.points, t, *target.index, distance, 2000);
+  return overlapShare(source.points, t, *target.index, distance, kOverlapSamples);
+}
+
+// The share of up to `samples` evenly spread `points`, moved by `t` into the frame of `viewer`,
+// that lie where its sensor saw beyond them: surfaces the viewer looked through cannot be there.
+double seenThroughShare(const Cloud& points, const PreparedCloud& viewer, const Eigen::Matrix4d& t, std::size_t samples) {
+  if (points.empty()) return 0;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / samples);
+  const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
+  const Eigen::Vector3d tr = t.topRightCorner<3, 1>();
+  std::size_t through = 0, checked = 0;
+  for (std::size_t i = 0; i < points.size(); i += stride, ++checked)
+    if (viewer.sight->sightOf(r * points[i].getVector3fMap().cast<double>() + tr) == LineOfSight::Sight::Empty) ++through;
+  return double(through) / double(checked);
+}
+
+// Both ways: the source's points in the target's view and the target's in the source's.
+double seenThrough(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& t,
+                   std::size_t samples = kSeenThroughSamples) {
+  return seenThroughShare(source.points, target, t, samples) + seenThroughShare(target.points, source, t.inverse(), samples);
 }
 
 Start globalStart(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params,
@@ -179,6 +209,16 @@ Start coarseStart(const PreparedCloud& source, const PreparedCloud& target, doub
   return identity;
 }
 
+// The figures of r.transform: fitness, rmse and information.
+void measureResult(const PreparedCloud& source, const PreparedCloud& target, RegistrationResult& r) {
+  const Fit fit = measureFit(source, target, r.transform, r.inlier_distance);
+  r.fitness = fit.fitness;
+  r.rmse = fit.rmse;
+  // Least-squares information: the Hessian over the noise variance (at least a quarter voxel).
+  const double sigma = std::max(fit.rmse, 0.25 * target.voxel);
+  r.information = fit.hessian / (sigma * sigma);
+}
+
 RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params,
                           const Start& start) {
   const double voxel = target.voxel;
@@ -194,12 +234,7 @@ RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& targ
   r.voxel = voxel;
   r.inlier_distance = params.inlier_distance_in_voxels * voxel;
   r.initialisation = start.name;
-  const Fit fit = measureFit(source, target, r.transform, r.inlier_distance);
-  r.fitness = fit.fitness;
-  r.rmse = fit.rmse;
-  // Least-squares information: the Hessian over the noise variance (at least a quarter voxel).
-  const double sigma = std::max(fit.rmse, 0.25 * voxel);
-  r.information = fit.hessian / (sigma * sigma);
+  measureResult(source, target, r);
   if (state.failed) r.status = RegistrationStatus::Failed;
   else if (r.fitness < params.min_fitness) r.status = RegistrationStatus::LowOverlap;
   else if (!state.converged) r.status = RegistrationStatus::NotConverged;
@@ -211,6 +246,99 @@ bool better(const RegistrationResult& a, const RegistrationResult& b) {
   const bool a_ok = a.status == RegistrationStatus::Ok, b_ok = b.status == RegistrationStatus::Ok;
   if (a_ok != b_ok) return a_ok;
   return a.fitness > b.fitness;
+}
+
+// How well a pose agrees with both views: the overlap, less what it puts where a sensor saw
+// beyond it (weighed by seen_through_weight); from `samples` points (twice as many each way for
+// what was seen through, which weighs more).
+double consistencyAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& t,
+                     const RegistrationParams& params, double distance, std::size_t samples = kOverlapSamples) {
+  return overlapShare(source.points, t, *target.index, distance, samples) -
+         params.seen_through_weight * seenThrough(source, target, t, 2 * samples);
+}
+
+// The source's extent along a direction of the target's frame, placed by `t`.
+double extentAlong(const Cloud& source, const Eigen::Matrix4d& t, const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d d = t.topLeftCorner<3, 3>().transpose() * direction;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const Point& p : source) {
+    const double x = p.getVector3fMap().cast<double>().dot(d);
+    low = std::min(low, x);
+    high = std::max(high, x);
+  }
+  return source.empty() ? 0 : high - low;
+}
+
+struct Shift {
+  Eigen::Matrix4d transform;
+  double consistency;
+};
+
+// The most consistent of `t` shifted by `first_step` to `last_step` times `step`, either way,
+// scored on `samples` points.
+Shift mostConsistentShift(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params,
+                          double distance, const Eigen::Matrix4d& t, const Eigen::Vector3d& step, int first_step,
+                          int last_step, std::size_t samples) {
+  Shift best{t, -std::numeric_limits<double>::infinity()};
+  for (int k = -last_step; k <= last_step; ++k) {
+    if (std::abs(k) < first_step) continue;
+    Eigen::Matrix4d shifted = t;
+    shifted.topRightCorner<3, 1>() += double(k) * step;
+    const double c = consistencyAt(source, target, shifted, params, distance, samples);
+    if (c > best.consistency) best = {shifted, c};
+  }
+  return best;
+}
+
+// The translation a registration fixes least, in the target's frame.
+Eigen::Vector3d leastFixedDirection(const RegistrationResult& r) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(r.information.bottomRightCorner<3, 3>());
+  return r.transform.topLeftCorner<3, 3>() * eigen.eigenvectors().col(0);
+}
+
+// `r` moved to `transform` without refining: its figures and status there (the search, not
+// ICP's convergence, placed it).
+RegistrationResult movedTo(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params,
+                           RegistrationResult r, const Eigen::Matrix4d& transform) {
+  r.transform = transform;
+  measureResult(source, target, r);
+  r.status = r.fitness < params.min_fitness ? RegistrationStatus::LowOverlap : RegistrationStatus::Ok;
+  return r;
+}
+
+// A registration on a row of like fronts can slide along the row: the overlap barely changes,
+// or even grows with the slide, and ICP is drawn towards more overlap from the true pose too.
+// What each sensor saw through tells the slide: a slid scan puts its knobs, the objects on the
+// counter and the row's ends where the other sensor saw beyond them. So the found pose is
+// shifted along its least fixed translation, a voxel at a time on a sample of the points (then
+// half a voxel either side of the best, on more of them), from min_slide up to
+// slide_search_share of the source's extent each way.
+// Nearer, ICP knows better: points at depth edges put the least share seen through a voxel or
+// so off the true pose. The overlap alone would prefer the slide, so the contradictions weigh
+// much more; and only where the most consistent shift contradicts the views less by at least
+// min_seen_through_drop does it replace the found pose (as it is or refined from there,
+// whichever is more consistent). Without such evidence ICP's pose stays.
+RegistrationResult reconsiderSlide(const PreparedCloud& source, const PreparedCloud& target,
+                                   const RegistrationParams& params, double distance, const RegistrationResult& found) {
+  const bool placed = found.status == RegistrationStatus::Ok || found.status == RegistrationStatus::NotConverged;
+  if (!placed || !(params.slide_search_share > 0) || !source.sight || !target.sight) return found;
+  const Eigen::Vector3d step = target.voxel * leastFixedDirection(found);
+  const double reach = params.slide_search_share * extentAlong(source.points, found.transform, step.normalized());
+  const Shift coarse = mostConsistentShift(source, target, params, distance, found.transform, step,
+                                           int(std::ceil(params.min_slide_in_voxels)),
+                                           int(std::min(reach / target.voxel, 1000.0)), kCoarseSamples);
+  if (!std::isfinite(coarse.consistency)) return found;
+  const Shift shift = mostConsistentShift(source, target, params, distance, coarse.transform, 0.5 * step, 0, 1,
+                                          kOverlapSamples);
+  if (seenThrough(source, target, shift.transform) > seenThrough(source, target, found.transform) - params.min_seen_through_drop)
+    return found;
+  const RegistrationResult shifted = movedTo(source, target, params, found, shift.transform);
+  const RegistrationResult refined = refine(source, target, params, {shift.transform, 0, found.initialisation});
+  if (refined.status == RegistrationStatus::Ok &&
+      (shifted.status != RegistrationStatus::Ok ||
+       consistencyAt(source, target, refined.transform, params, distance) > shift.consistency))
+    return refined;
+  return shifted.status == RegistrationStatus::Ok ? shifted : found;
 }
 
 RegistrationResult registerWithoutPose(const PreparedCloud& source, const PreparedCloud& target,
@@ -263,7 +391,7 @@ double chooseVoxel(const CloudData& target, const RegistrationParams& params) {
 }
 
 PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const RegistrationParams& params,
-                              const Eigen::Vector3f& viewpoint) {
+                              const Eigen::Vector3f& viewpoint, bool seen_from_viewpoint) {
   auto prepared = std::make_shared<PreparedCloud>();
   prepared->voxel = voxel;
   prepared->color = data.fields.color;
@@ -286,6 +414,10 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
     border.threads = params.threads;
     prepared->border = findBoundaryPoints(prepared->points, border);
   }
+  if (seen_from_viewpoint)
+    prepared->sight = std::make_unique<LineOfSight>(prepared->points, std::vector<std::uint64_t>(prepared->points.size(), 1),
+                                                    std::vector<Viewpoint>{{viewpoint.cast<double>(), 1}},
+                                                    params.seen_through_tolerance_in_voxels * voxel);
   prepared->data = selectDataPoints(*prepared->index, params);
   const double coarse_voxel =
       voxel * std::max(1.0, std::sqrt(double(prepared->points.size()) / double(std::max<std::size_t>(1, params.global_points))));
@@ -306,21 +438,22 @@ RegistrationResult registerPrepared(const PreparedCloud& source, const PreparedC
   if (source.points.size() < 10 || target.points.size() < 10) {
     r.voxel = target.voxel;
     r.initialisation = initial ? "given" : "identity";
-  } else if (initial) {
-    r = refine(source, target, params, {*initial, 0, "given"});
   } else {
-    r = registerWithoutPose(source, target, params, params.inlier_distance_in_voxels * target.voxel);
+    const double distance = params.inlier_distance_in_voxels * target.voxel;
+    r = reconsiderSlide(source, target, params, distance,
+                        initial ? refine(source, target, params, {*initial, 0, "given"})
+                                : registerWithoutPose(source, target, params, distance));
   }
   r.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   return r;
 }
 
 RegistrationResult registerClouds(const CloudData& source, const CloudData& target, const RegistrationParams& params,
-                                  const std::optional<Eigen::Matrix4d>& initial) {
+                                  const std::optional<Eigen::Matrix4d>& initial, bool in_sensor_frames) {
   const auto begin = Clock::now();
   const double voxel = chooseVoxel(target, params);
-  const PreparedCloudPtr t = prepareCloud(target, voxel, params);
-  const PreparedCloudPtr s = prepareCloud(source, voxel, params);
+  const PreparedCloudPtr t = prepareCloud(target, voxel, params, Eigen::Vector3f::Zero(), in_sensor_frames);
+  const PreparedCloudPtr s = prepareCloud(source, voxel, params, Eigen::Vector3f::Zero(), in_sensor_frames);
   RegistrationResult r = registerPrepared(*s, *t, params, initial);
   r.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   return r;

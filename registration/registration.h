@@ -2,7 +2,8 @@
 // Pairwise registration as the paper's steps 1-6: outlier removal, initial guess (given, or PCA,
 // or feature-based global alignment), normals and curvature, model reduction by voxel clusters
 // (then thinned onto their local planes), selection of the source's feature points plus an even
-// subset, then RnDICP. Every policy is chosen by name in RegistrationParams.
+// subset, then RnDICP, then a search for a slide along the least fixed direction that the
+// sensors' views contradict less. Every policy is chosen by name in RegistrationParams.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -69,6 +70,16 @@ struct RegistrationParams {
   double global_below_overlap = 0.5;   // auto: global alignment when the best coarse guess overlaps less
   std::size_t global_points = 2500;    // the clouds are reduced to about this many for descriptors
   GlobalAlignmentParams global;
+  // After ICP (from any start): a slide along the direction it fixes least (a row of like
+  // fronts) is searched for. Each shifted pose is scored by its overlap less
+  // seen_through_weight times the share of points it puts where the other sensor saw beyond
+  // them by more than seen_through_tolerance (both ways). Only for clouds seen from a known
+  // sensor origin (prepareCloud), as a session's scans are.
+  double slide_search_share = 0.5;     // shifts up to this share of the source's extent each way; 0: no search
+  double min_slide_in_voxels = 2;      // nearer shifts are left to ICP
+  double seen_through_weight = 50;
+  double seen_through_tolerance_in_voxels = 3;
+  double min_seen_through_drop = 0.005;  // a shift replaces ICP's pose where its share seen through is this much smaller
   // The result's figures and status.
   double inlier_distance_in_voxels = 2;  // fitness: share of source points with a model point this close
   double min_fitness = 0.3;              // below: status low_overlap
@@ -101,9 +112,11 @@ CloudData removeOutliers(const CloudData& data, const RegistrationParams& params
 
 // The voxel for registering onto `target` (params.voxel, or the automatic choice).
 double chooseVoxel(const CloudData& target, const RegistrationParams& params);
-// `viewpoint`: the sensor origin in the cloud's frame, for orienting normals.
+// `viewpoint`: where the normals are oriented to. `seen_from_viewpoint`: the cloud is one view
+// of a sensor there (a scan in its sensor frame, formats.md section 1); only then can the slide
+// search tell what the sensor saw through.
 PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const RegistrationParams& params,
-                              const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
+                              const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero(), bool seen_from_viewpoint = false);
 
 // The share of the source's reduced points that, moved by `source_to_target`, have a target
 // point within the inlier distance: a cheap test of whether registering is worth it.
@@ -114,8 +127,8 @@ RegistrationResult registerPrepared(const PreparedCloud& source, const PreparedC
                                     const RegistrationParams& params,
                                     const std::optional<Eigen::Matrix4d>& initial = std::nullopt);
 
-// Steps 1-6 on two clouds as read.
+// Steps 1-6 on two clouds as read; `in_sensor_frames`: each is a scan in its sensor's frame.
 RegistrationResult registerClouds(const CloudData& source, const CloudData& target, const RegistrationParams& params,
-                                  const std::optional<Eigen::Matrix4d>& initial = std::nullopt);
+                                  const std::optional<Eigen::Matrix4d>& initial = std::nullopt, bool in_sensor_frames = false);
 
 }  // namespace kitchenmap

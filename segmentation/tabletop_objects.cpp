@@ -9,7 +9,7 @@
 #include "segmentation/clusters.h"
 #include "segmentation/concave_split.h"
 #include "segmentation/flat_objects.h"
-#include "segmentation/line_of_sight.h"
+#include "core/line_of_sight.h"
 #include "segmentation/object_extent.h"
 #include "segmentation/plane_pieces.h"
 
@@ -130,7 +130,7 @@ bool hidesTheSurfaceUnderIt(const Cloud& cloud, const SupportSurface& surface, c
 }
 
 // Whether the space between a cluster and the surface lay outside the sensors' fields of view:
-// of the points halfway down below its lowest points, most were out of view (line_of_sight.h).
+// of the points halfway down below its lowest points, most were out of view (core/line_of_sight.h).
 // Where they were hidden behind something in front, it is not told: that may be the object's own
 // front, as a bowl's front rim hides the foot of its back wall, seen on its own.
 bool footOutOfView(const LineOfSight& sight, const StandingSpace& space, const std::vector<std::uint32_t>& cluster,

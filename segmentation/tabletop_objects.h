@@ -11,7 +11,7 @@
 
 #include "core/cloud.h"
 #include "segmentation/concave_split.h"
-#include "segmentation/line_of_sight.h"
+#include "core/line_of_sight.h"
 #include "segmentation/object_extent.h"
 #include "segmentation/support_surfaces.h"
 
@@ -64,7 +64,7 @@ ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, 
 // `taken` (empty, or one flag per point): points that are known to be something else (a wall
 // behind a counter), which no object holds. `views` (one scan bitmask per point, CloudData) and
 // `viewpoints`, where known: a cluster that does not reach down to the surface then also stands
-// on it when the space below it lay outside the sensors' fields of view (line_of_sight.h).
+// on it when the space below it lay outside the sensors' fields of view (core/line_of_sight.h).
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
                                            const ObjectParams& params, int threads = 0, const std::vector<char>& taken = {},
                                            const std::vector<std::uint64_t>& views = {},

@@ -14,6 +14,7 @@ add_executable(test_core
   core/test_bad_input.cpp
   core/test_features.cpp
   core/test_knn.cpp
+  core/test_line_of_sight.cpp
   core/test_matrix_io.cpp
   core/test_normals.cpp
   core/test_outlier_removal.cpp

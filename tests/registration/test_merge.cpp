@@ -195,10 +195,18 @@ void expectPosesRelativeToScanZero(const MergeResult& r, const CutSession& s, do
   }
 }
 
+// Crops of a fused fragment are not what a sensor at their origin saw, as a session's scans are
+// (formats.md section 1), so the slide search, which needs that, is off for them.
+MergeParams withoutSensorOrigins() {
+  MergeParams params;
+  params.registration.slide_search_share = 0;
+  return params;
+}
+
 TEST(Merge, RecoversUnknownPosesOfOverlappingCrops) {
   test::ScratchDir dir;
   const CutSession s = cutFragment(dir.path(), false);
-  const MergeResult r = mergeSession(s.session, MergeParams{});
+  const MergeResult r = mergeSession(s.session, withoutSensorOrigins());
   expectPosesRelativeToScanZero(r, s, 0.5, 0.005);
   EXPECT_FALSE(r.world_frame);
   EXPECT_GE(r.edges, 2u);
@@ -207,7 +215,7 @@ TEST(Merge, RecoversUnknownPosesOfOverlappingCrops) {
 TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
   test::ScratchDir dir;
   const CutSession s = cutFragment(dir.path(), true);
-  const MergeResult r = mergeSession(s.session, MergeParams{});
+  const MergeResult r = mergeSession(s.session, withoutSensorOrigins());
   expectPosesRelativeToScanZero(r, s, 0.5, 0.005);
   EXPECT_TRUE(r.world_frame);
   writeMerge(dir.file("out"), r);
@@ -297,6 +305,26 @@ TEST(Merge, SurfacesThinnedOntoTheirPlanesHoldTheStepToTheNext) {
   EXPECT_EQ(thinned.status, RegistrationStatus::Ok);
   EXPECT_LT(truth::translationError(thinned.transform, views.step), 0.002);
   EXPECT_LT(truth::translationError(thinned.transform, views.step), 0.2 * truth::translationError(noisy.transform, views.step));
+}
+
+TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensorsSaw) {
+  // Scans 3 and 2 of this row, registered without a pose: the global start and ICP slide scan 3
+  // 94 mm along the row, where the overlap is as large. There it puts knobs and the row's end
+  // where scan 2's sensor saw beyond them; the slide search finds the pose that contradicts
+  // neither view, within a few millimetres of the true step.
+  test::ScratchDir dir;
+  simulateViews(dir, 320, 240, true, {}, 8, 2);
+  const Session session = readSession(dir.path());
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const Eigen::Matrix4d step =
+      (poseFromJson(truth["scans"][2]["pose"], "truth").inverse() * poseFromJson(truth["scans"][3]["pose"], "truth")).matrix();
+  const CloudData source = loadScan(session.scans[3]).data, target = loadScan(session.scans[2]).data;
+  RegistrationParams params;
+  const RegistrationResult searched = registerClouds(source, target, params, std::nullopt, true);
+  const RegistrationResult slid = registerClouds(source, target, params);  // no sensor origin known: no search
+  EXPECT_EQ(searched.status, RegistrationStatus::Ok);
+  EXPECT_LT(truth::translationError(searched.transform, step), 0.015);
+  EXPECT_GT(truth::translationError(slid.transform, step), 0.05);
 }
 
 TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {

@@ -1,4 +1,4 @@
-#include "segmentation/line_of_sight.h"
+#include "core/line_of_sight.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +54,8 @@ LineOfSight::Sight LineOfSight::sightOf(const Eigen::Vector3d& p) const {
     const float nearest = nearestAround(view, binOf(offset / range));
     if (std::isinf(nearest)) continue;
     if (nearest > range + tolerance_) return Sight::Empty;
-    sight = Sight::Hidden;
+    if (nearest >= range - tolerance_) sight = Sight::Seen;
+    else if (sight == Sight::OutOfView) sight = Sight::Hidden;
   }
   return sight;
 }

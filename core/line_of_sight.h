@@ -1,10 +1,11 @@
 #pragma once
-// What the sensors saw of the space round an object: whether one of them looked through a point
-// and saw something beyond it (the point is empty), or saw something in front of it (hidden), or
-// none saw anything in its direction at all (the point lay outside their fields of view). Each
-// sensor's view is the nearest range it saw per direction (bins of a fixed angle, from the
-// model's points that it saw, `views`): a direction one sensor saw nothing in tells nothing, even
-// where another sensor saw something there.
+// What sensors saw of a point in space: whether one of them looked through it and saw something
+// beyond it (the point is empty), or saw a surface there (seen), or saw something in front of
+// it (hidden), or none saw anything in its direction at all (the point lay outside their fields
+// of view). Each sensor's view is the nearest range it saw per direction (bins of a fixed angle,
+// from the points that it saw, `views`): a direction one sensor saw nothing in tells nothing,
+// even where another sensor saw something there. The object stage asks it about the space below
+// a floating object; registration about where a pose puts one scan's points in another's view.
 #include <cstdint>
 #include <vector>
 
@@ -28,8 +29,9 @@ class LineOfSight {
               double tolerance, double bin_degrees = 0.5);
 
   enum class Sight {
-    Empty,      // a sensor saw beyond it in its direction, and nothing in front
-    Hidden,     // not empty, and a sensor saw something in front of it
+    Empty,      // a sensor saw beyond it in its direction
+    Seen,       // not empty, and on what a sensor saw (within the tolerance of the nearest range)
+    Hidden,     // neither, and a sensor saw something in front of it
     OutOfView,  // no sensor saw anything in its direction
   };
   Sight sightOf(const Eigen::Vector3d& p) const;
