@@ -225,11 +225,14 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
   std::vector<Eigen::Isometry3d> poses(n, Eigen::Isometry3d::Identity());
   std::vector<PoseGraphEdge> edges;
   std::vector<PosePrior> priors;
+  // What each sensor saw (a session's scans are in their sensor frames) serves the slide
+  // search, which only pairs without both sensor poses use.
+  const bool slides_searched = !everyPoseKnown(session);
   Progress progress("merge", n);
   for (std::size_t i = 0; i < n; ++i) {
     const Scan scan = loadScan(session.scans[i]);
     if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
-    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration, Eigen::Vector3f::Zero(), true);
+    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration, Eigen::Vector3f::Zero(), slides_searched);
     if (const auto& sensor_pose = session.scans[i].sensor_pose)
       priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
