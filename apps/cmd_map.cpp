@@ -49,6 +49,7 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_option("--model-normal-radius", o->map.merge.model_normal_radius, "Neighbourhood of the fused model's normals (m)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addRegistrationOptions(*sub, o->map.merge.registration);
+  addEdgeRefinementOptions(*sub, o->map.merge.edge_refinement);
   addEnvironmentOptions(*sub, o->map.environment);
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o, sub] {

@@ -35,6 +35,7 @@ void addMergeCommand(CLI::App& app, Run& run) {
   sub->add_flag("--trust-poses", o->merge.trust_poses, "When every scan has a sensor pose, fuse the scans at those poses without registering them");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addRegistrationOptions(*sub, o->merge.registration);
+  addEdgeRefinementOptions(*sub, o->merge.edge_refinement);
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     o->merge.registration.seed = o->common.seed;

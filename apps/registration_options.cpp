@@ -59,4 +59,14 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
   sub.add_flag("!--keep-outliers", p.remove_outliers, "Skip the statistical outlier removal of step 1")->group(g);
 }
 
+void addEdgeRefinementOptions(CLI::App& sub, EdgeRefinementParams& p) {
+  const std::string g = "Registration";
+  sub.add_option("--fine-points", p.model_points,
+                 "Edge refinement: after the pose graph, each of its registrations is repeated from the graph's poses on "
+                 "the scans reduced to about this many points, and the graph is solved again (0: none)")
+      ->capture_default_str()->group(g);
+  sub.add_option("--fine-data-points", p.data_points, "Edge refinement: source points driving each repeated registration")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+}
+
 }  // namespace kitchenmap::app

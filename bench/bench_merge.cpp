@@ -4,8 +4,9 @@
 //
 // Each session is simulated (simulation/): the same procedural kitchen (seed 1) seen by a
 // 320x240 RGB-D camera from N poses along the cabinet row. It is merged twice: with the poses
-// hidden, and with the true poses perturbed by up to 2 degrees and 5 cm as priors. Errors are per
-// scan against the truth, after expressing both in scan 0's frame; time per scan should stay flat.
+// hidden, and with the true poses perturbed by up to 2 degrees and 5 cm as priors, each without
+// and with the edge refinement (registration/edge_refinement.h). Errors are per scan against the
+// truth, after expressing both in scan 0's frame; time per scan should stay flat.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,10 +28,15 @@ constexpr const char* kUsage =
 using namespace kitchenmap;
 namespace fs = std::filesystem;
 
-void report(const std::string& label, const Session& session, const std::vector<Eigen::Isometry3d>& truth, int threads,
-            bool per_scan) {
+struct Figures {
+  double seconds = 0, mean_translation = 0, worst_translation = 0;
+};
+
+Figures report(const std::string& label, const Session& session, const std::vector<Eigen::Isometry3d>& truth, int threads,
+               bool per_scan, bool refined) {
   MergeParams params;
   params.registration.threads = threads;
+  if (refined) params.edge_refinement.model_points = 60000;
   MergeResult r;
   const double seconds = bench::secondsOf([&] { r = mergeSession(session, params); });
   const Eigen::Isometry3d est0 = r.scans[0].pose.inverse(), true0 = truth[0].inverse();
@@ -49,10 +55,20 @@ void report(const std::string& label, const Session& session, const std::vector<
     sum_trans += trans;
   }
   const double n = double(r.scans.size());
-  std::printf("  %2zu scans %-13s ok %2zu  edges %3zu  rotation mean %.3f max %.3f deg  translation mean %.1f max %.1f mm  "
-              "%.2f s/scan\n", r.scans.size(), label.c_str(), ok, r.edges, sum_rot / n, worst_rot, 1000 * sum_trans / n,
-              1000 * worst_trans, seconds / n);
+  std::printf("  %2zu scans %-13s %-7s ok %2zu  edges %3zu  rotation mean %.3f max %.3f deg  translation mean %.1f max %.1f mm  "
+              "%.2f s/scan\n", r.scans.size(), label.c_str(), refined ? "refined" : "coarse", ok, r.edges, sum_rot / n, worst_rot,
+              1000 * sum_trans / n, 1000 * worst_trans, seconds / n);
   std::fflush(stdout);
+  return {seconds, sum_trans / n, worst_trans};
+}
+
+// Both merges of one session, and what the edge refinement changes.
+void compare(const std::string& label, const Session& session, const std::vector<Eigen::Isometry3d>& truth, int threads,
+             bool per_scan) {
+  const Figures coarse = report(label, session, truth, threads, per_scan, false);
+  const Figures refined = report(label, session, truth, threads, per_scan, true);
+  std::printf("     refined / coarse: time %.2fx  mean translation error %.2fx  worst %.2fx\n", refined.seconds / coarse.seconds,
+              refined.mean_translation / coarse.mean_translation, refined.worst_translation / coarse.worst_translation);
 }
 
 }  // namespace
@@ -85,12 +101,12 @@ int main(int argc, char** argv) {
     for (const ScanEntry& e : session.scans) truth.push_back(*e.sensor_pose);
     std::printf("  (%d views simulated in %.2f s/view)\n", views, simulated / views);
     for (ScanEntry& e : session.scans) e.sensor_pose.reset();
-    report("no poses", session, truth, threads, per_scan);
+    compare("no poses", session, truth, threads, per_scan);
     for (std::size_t i = 0; i < session.scans.size(); ++i) {
       Random noise(43, i);
       session.scans[i].sensor_pose = Eigen::Isometry3d(truth::randomMotion(noise, 2.0, 0.05)) * truth[i];
     }
-    report("noisy priors", session, truth, threads, per_scan);
+    compare("noisy priors", session, truth, threads, per_scan);
   }
   fs::remove_all(root);
   return 0;

@@ -2,6 +2,7 @@
 # the pairwise pipeline, and multi-view merging with a pose graph.
 add_library(kitchenmap_registration
   correspondence.cpp
+  edge_refinement.cpp
   estimation.cpp
   estimation_robust.cpp
   global_alignment.cpp

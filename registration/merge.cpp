@@ -225,14 +225,26 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
   std::vector<Eigen::Isometry3d> poses(n, Eigen::Isometry3d::Identity());
   std::vector<PoseGraphEdge> edges;
   std::vector<PosePrior> priors;
+  // Each scan is cleaned of outliers once, then reduced for the registrations and, when the
+  // edges are refined, on the finer voxel too.
+  RegistrationParams cleaned = params.registration;
+  cleaned.remove_outliers = false;
+  const bool refined = params.edge_refinement.model_points > 0;
+  std::vector<PreparedCloudPtr> fine_scans(n);
+  RegistrationParams fine;
   // What each sensor saw (a session's scans are in their sensor frames) serves the slide
   // search, which only pairs without both sensor poses use.
   const bool slides_searched = !everyPoseKnown(session);
   Progress progress("merge", n);
   for (std::size_t i = 0; i < n; ++i) {
     const Scan scan = loadScan(session.scans[i]);
-    if (i == 0) result.voxel = chooseVoxel(scan.data, params.registration);
-    prepared[i] = prepareCloud(scan.data, result.voxel, params.registration, Eigen::Vector3f::Zero(), slides_searched);
+    if (i == 0) {
+      result.voxel = chooseVoxel(scan.data, params.registration);
+      if (refined) fine = fineRegistration(scan.data, cleaned, params.edge_refinement);
+    }
+    const CloudData data = removeOutliers(scan.data, params.registration);
+    prepared[i] = prepareCloud(data, result.voxel, cleaned, Eigen::Vector3f::Zero(), slides_searched);
+    if (refined) fine_scans[i] = prepareCloud(data, fine.voxel, fine);
     if (const auto& sensor_pose = session.scans[i].sensor_pose)
       priors.push_back({i, *sensor_pose, 1.0 / (params.prior_sigma * params.prior_sigma)});
     result.scans.push_back(i == 0 ? placeFirstScan(session, poses)
@@ -240,6 +252,10 @@ void registerScans(const Session& session, const MergeParams& params, MergeResul
     progress.advance();
   }
   poses = optimiseStateByState(session, poses, edges, priors, params.pose_graph, &result.weights);
+  if (refined) {
+    edges = refineEdges(fine_scans, poses, edges, fine);
+    poses = optimiseStateByState(session, poses, edges, priors, params.pose_graph, &result.weights);
+  }
   for (std::size_t i = 0; i < n; ++i) result.scans[i].pose = poses[i];
   result.edges = edges.size();
   result.world_frame = !priors.empty();

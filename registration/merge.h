@@ -3,7 +3,8 @@
 // registered against up to `neighbours` scans before it (with the sensor poses as starts where
 // known) and against up to `loop_closures` earlier scans it overlaps once placed; the poses are
 // refined jointly by a pose graph (first the state of the first scan, from its own scans' edges,
-// then the other state's scans with those held), and the scans whose registration succeeded are
+// then the other state's scans with those held; optionally its edges are then registered again,
+// finer, and it is solved once more: edge_refinement.h), and the scans whose registration succeeded are
 // fused, at full resolution and per front state, into one cloud each. Registrations per scan are bounded, so the cost grows linearly with the scans.
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/session.h"
 #include "registration/pose_graph.h"
 #include "registration/registration.h"
+#include "registration/edge_refinement.h"
 
 namespace kitchenmap {
 
@@ -29,6 +31,7 @@ struct MergeParams {
   // graph has measured both (optimiseWeighedPoseGraph).
   double prior_sigma = 0.05;
   PoseGraphParams pose_graph;
+  EdgeRefinementParams edge_refinement;  // after the pose graph: its edges registered again, finer
   bool trust_poses = false;     // when every scan has a sensor pose: use them as they are, no registration
 };
 

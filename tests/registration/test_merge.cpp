@@ -327,6 +327,47 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   EXPECT_GT(truth::translationError(slid.transform, step), 0.05);
 }
 
+// The worst disagreement between two scans of `r` that see a common front, in metres: how far
+// apart their poses put the centre of that front (of those both sensors are within 3 m of).
+double worstDisagreementOnFronts(const MergeResult& r, const nlohmann::json& truth) {
+  std::vector<Eigen::Vector3d> centres;
+  for (const auto& f : truth["fronts"]) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& corner : f["corners"]) c += Eigen::Vector3d(corner[0], corner[1], corner[2]) / 4;
+    centres.push_back(c);
+  }
+  // Each scan's placement error: model frame -> true world.
+  std::vector<Eigen::Isometry3d> error, truth_poses;
+  for (std::size_t i = 0; i < r.scans.size(); ++i) {
+    truth_poses.push_back(poseFromJson(truth["scans"][i]["pose"], "truth"));
+    error.push_back(truth_poses[i] * r.scans[i].pose.inverse());
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < error.size(); ++i)
+    for (std::size_t j = i + 1; j < error.size(); ++j)
+      for (const Eigen::Vector3d& c : centres)
+        if ((truth_poses[i].translation() - c).norm() < 3 && (truth_poses[j].translation() - c).norm() < 3)
+          worst = std::max(worst, (error[i] * error[j].inverse() * c - c).norm());
+  return worst;
+}
+
+TEST(Merge, EdgesRegisteredAgainFinelyBringFarScansOfTheRowTogether) {
+  // Eight views along the row, sensor poses known. Each pairwise registration is a few
+  // millimetres off, mostly in one sense, and along the path the errors add up: scans far apart
+  // put one front centimetres apart. Registered again from the graph's poses, on more points of
+  // a finer reduction without matches onto the views' borders, the edges bring them together.
+  test::ScratchDir dir;
+  simulateViews(dir, 320, 240, false, {}, 8, 2);
+  const Session session = readSession(dir.path());
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  MergeParams params;
+  const double coarse = worstDisagreementOnFronts(mergeSession(session, params), truth);
+  params.edge_refinement.model_points = 60000;
+  const double refined = worstDisagreementOnFronts(mergeSession(session, params), truth);
+  EXPECT_LT(refined, 0.6 * coarse);
+  EXPECT_LT(refined, 0.015);
+}
+
 TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {
   // The first open-state scan's predecessors are the last closed ones, at the far end of the row:
   // it is registered from its sensor pose against the closed scans it overlaps.
