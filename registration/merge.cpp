@@ -45,6 +45,56 @@ RegistrationResult registerScanOnto(const Session& session, std::size_t i, std::
   return registerPrepared(*prepared[i], *prepared[j], registration, start);
 }
 
+std::size_t firstNeighbour(std::size_t i, const MergeParams& params) {
+  return i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
+}
+
+// Whether placing scan i at `placement` contradicts what the placed scans around it saw (its
+// neighbours and `target`): more than max_seen_through of its points where one of their sensors
+// saw beyond them, or of theirs where its sensor did. A registration slid along a row of like
+// units overlaps as well as the right one, but the sensors around looked through where it puts
+// the scan (docs/benchmarks.md, issue 8). Only scans prepared as seen from their sensors tell
+// (seenThroughAt); with every sensor pose known, none is.
+bool contradictsViews(const Session& session, std::size_t i, std::size_t target, const Eigen::Isometry3d& placement,
+                      const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& merged,
+                      const std::vector<Eigen::Isometry3d>& poses, const MergeParams& params) {
+  // A scan of the other front state saw the fronts that moved elsewhere: it cannot tell.
+  const auto contradicts = [&](std::size_t j) {
+    return merged[j].status == RegistrationStatus::Ok && session.scans[j].state == session.scans[i].state &&
+           seenThroughAt(*prepared[i], *prepared[j], (poses[j].inverse() * placement).matrix()) > params.max_seen_through;
+  };
+  if (contradicts(target)) return true;
+  for (std::size_t j = firstNeighbour(i, params); j < i; ++j)
+    if (j != target && contradicts(j)) return true;
+  return false;
+}
+
+// The registration of scan i onto the placed scan j, failed where its placement contradicts
+// what the sensors around saw.
+RegistrationResult registerPlacedScanOnto(const Session& session, std::size_t i, std::size_t j,
+                                          const std::vector<PreparedCloudPtr>& prepared,
+                                          const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
+                                          const MergeParams& params, const std::optional<Eigen::Matrix4d>& start) {
+  RegistrationResult r = registerScanOnto(session, i, j, prepared, params, start);
+  if (r.status == RegistrationStatus::Ok &&
+      contradictsViews(session, i, j, poses[j] * Eigen::Isometry3d(r.transform), prepared, merged, poses, params))
+    r.status = RegistrationStatus::Failed;
+  return r;
+}
+
+// The scans that scan i is registered against first: its predecessors, nearest first. The first
+// scan of a second pass (a state other than its predecessor's) without a sensor pose is also
+// registered against the scans where the path began: the pass may have begun there again, far
+// from its predecessors, and without a pose no loop closure can find those.
+std::vector<std::size_t> neighboursOf(const Session& session, std::size_t i, const MergeParams& params) {
+  std::vector<std::size_t> out;
+  for (std::size_t j = i; j-- > firstNeighbour(i, params);) out.push_back(j);
+  const bool new_pass = session.scans[i].state != session.scans[i - 1].state;
+  if (new_pass && !session.scans[i].sensor_pose)
+    for (std::size_t j = 0; j < std::min(firstNeighbour(i, params), std::size_t(params.neighbours)); ++j) out.push_back(j);
+  return out;
+}
+
 // Registers scan i against its earlier neighbours; returns its edges and best attempt.
 std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size_t i,
                                                const std::vector<PreparedCloudPtr>& prepared,
@@ -52,28 +102,33 @@ std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size
                                                const std::vector<Eigen::Isometry3d>& poses, const MergeParams& params,
                                                std::optional<Eigen::Isometry3d>& estimate_i) {
   std::vector<Attempt> attempts;
-  const std::size_t first = i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
-  for (std::size_t j = i; j-- > first;) {
+  for (const std::size_t j : neighboursOf(session, i, params)) {
     if (merged[j].status != RegistrationStatus::Ok) continue;
     const auto start = startFor(session, i, j, poses, estimate_i);
     // Once scan i is placed, a neighbour that it barely overlaps is not worth a registration.
     if (estimate_i && overlapAt(*prepared[i], *prepared[j], *start, params.registration) < params.min_start_overlap) continue;
-    const RegistrationResult r = registerScanOnto(session, i, j, prepared, params, start);
+    const RegistrationResult r = registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, start);
     attempts.push_back({r, j});
     if (r.status == RegistrationStatus::Ok && !estimate_i) estimate_i = poses[j] * Eigen::Isometry3d(r.transform);
   }
   return attempts;
 }
 
+bool triedOnto(const std::vector<Attempt>& attempts, std::size_t j) {
+  return std::any_of(attempts.begin(), attempts.end(), [j](const Attempt& a) { return a.neighbour == j; });
+}
+
 // Once scan i is placed, the earlier scans beyond its neighbours that it overlaps most (a loop
-// back to where the path began), at most `loop_closures` of them, registered from the estimate.
+// back to where the path began), at most `loop_closures` of them, registered from the estimate;
+// none it was `tried` onto already.
 std::vector<Attempt> closeLoops(const Session& session, std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
                                 const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
-                                const MergeParams& params, const Eigen::Isometry3d& estimate_i) {
-  const std::size_t end = i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
+                                const MergeParams& params, const Eigen::Isometry3d& estimate_i,
+                                const std::vector<Attempt>& tried) {
+  const std::size_t end = firstNeighbour(i, params);
   std::vector<std::pair<double, std::size_t>> candidates;
   for (std::size_t j = 0; j < end; ++j) {
-    if (merged[j].status != RegistrationStatus::Ok) continue;
+    if (merged[j].status != RegistrationStatus::Ok || triedOnto(tried, j)) continue;
     const double overlap = overlapAt(*prepared[i], *prepared[j], (poses[j].inverse() * estimate_i).matrix(), params.registration);
     if (overlap >= params.min_start_overlap) candidates.push_back({overlap, j});
   }
@@ -81,7 +136,8 @@ std::vector<Attempt> closeLoops(const Session& session, std::size_t i, const std
   if (candidates.size() > std::size_t(params.loop_closures)) candidates.resize(std::size_t(params.loop_closures));
   std::vector<Attempt> attempts;
   for (const auto& [overlap, j] : candidates)
-    attempts.push_back({registerScanOnto(session, i, j, prepared, params, (poses[j].inverse() * estimate_i).matrix()), j});
+    attempts.push_back(
+        {registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, (poses[j].inverse() * estimate_i).matrix()), j});
   return attempts;
 }
 
@@ -110,7 +166,7 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
     // Without an estimate yet, the scans beyond the neighbours are sought from the sensor pose:
     // a second pass (the open state) starts again where the path began, far from its predecessors.
     const bool placed = estimate.has_value();
-    const std::vector<Attempt> loops = closeLoops(session, i, prepared, merged, poses, params, placed ? *estimate : *sensor_pose);
+    const std::vector<Attempt> loops = closeLoops(session, i, prepared, merged, poses, params, placed ? *estimate : *sensor_pose, attempts);
     for (const Attempt& a : loops)
       if (!estimate && isOk(a.result)) estimate = poses[a.neighbour] * Eigen::Isometry3d(a.result.transform);
     attempts.insert(attempts.end(), loops.begin(), loops.end());

@@ -1,7 +1,9 @@
 #pragma once
 // Multi-view registration of a session (formats.md section 1) into one model: every scan is
 // registered against up to `neighbours` scans before it (with the sensor poses as starts where
-// known) and against up to `loop_closures` earlier scans it overlaps once placed; the poses are
+// known; the first scan of a second pass without one also against the first scans, where the
+// path began) and against up to `loop_closures` earlier scans it overlaps once placed, and a
+// registration that puts it where the placed neighbours' sensors saw through is failed; the poses are
 // refined jointly by a pose graph (first the state of the first scan, from its own scans' edges,
 // then the other state's scans with those held; optionally its edges are then registered again,
 // finer, and it is solved once more: edge_refinement.h), and the scans whose registration succeeded are
@@ -24,6 +26,10 @@ struct MergeParams {
   int neighbours = 3;           // scans before each one it is registered against
   int loop_closures = 2;        // earlier scans beyond the neighbours it is also registered against
   double min_start_overlap = 0.1;  // once a scan is placed, skip scans it overlaps less
+  // A registration is failed where it puts more than this share of the scan's points where the
+  // sensor of a placed neighbour saw beyond them (plus the share of theirs its sensor saw beyond;
+  // only without every sensor pose known, when the scans keep what their sensors saw).
+  double max_seen_through = 0.1;
   double model_voxel = 0.005;   // metres: the fused model's voxel (environment modelling works on it)
   double model_normal_radius = 0.03;  // metres: neighbourhood of the model's normals and curvature
   // Metres: how far a known sensor pose may be off. Its prior in the pose graph weighs 1 / sigma^2,

@@ -426,6 +426,11 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   return prepared;
 }
 
+double seenThroughAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target) {
+  if (!source.sight || !target.sight) return 0;
+  return seenThrough(source, target, source_to_target);
+}
+
 double overlapAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target,
                  const RegistrationParams& params) {
   return overlapOf(source, target, source_to_target, params.inlier_distance_in_voxels * target.voxel);

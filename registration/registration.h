@@ -123,6 +123,11 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
 double overlapAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target,
                  const RegistrationParams& params);
 
+// The share of the source's points, moved by `source_to_target`, that lie where the target's
+// sensor saw beyond them, plus the same of the target's points in the source's view (0 unless
+// both were prepared as seen from their viewpoints).
+double seenThroughAt(const PreparedCloud& source, const PreparedCloud& target, const Eigen::Matrix4d& source_to_target);
+
 RegistrationResult registerPrepared(const PreparedCloud& source, const PreparedCloud& target,
                                     const RegistrationParams& params,
                                     const std::optional<Eigen::Matrix4d>& initial = std::nullopt);

@@ -244,6 +244,22 @@ void simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide
   sim::simulateSession(simulation, dir.path());
 }
 
+// Scan i's pose relative to scan 0 in `r` and in the simulator's ground truth.
+struct RelativePoses {
+  Eigen::Matrix4d estimated, truth;
+};
+
+RelativePoses relativeToScanZero(const MergeResult& r, const nlohmann::json& truth, std::size_t i) {
+  const Eigen::Isometry3d true0 = poseFromJson(truth["scans"][0]["pose"], "truth");
+  return {(r.scans[0].pose.inverse() * r.scans[i].pose).matrix(),
+          (true0.inverse() * poseFromJson(truth["scans"][i]["pose"], "truth")).matrix()};
+}
+
+double translationOffTruth(const MergeResult& r, const nlohmann::json& truth, std::size_t i) {
+  const RelativePoses p = relativeToScanZero(r, truth, i);
+  return truth::translationError(p.estimated, p.truth);
+}
+
 TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   test::ScratchDir dir;
   simulateViews(dir, 320, 240, true, {});
@@ -251,13 +267,11 @@ TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
   const MergeResult r = mergeSession(session, MergeParams{});
   ASSERT_EQ(r.scans.size(), 3u);
-  const Eigen::Isometry3d true0 = poseFromJson(truth["scans"][0]["pose"], "truth");
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
-    const Eigen::Matrix4d est = (r.scans[0].pose.inverse() * r.scans[i].pose).matrix();
-    const Eigen::Matrix4d tru = (true0.inverse() * poseFromJson(truth["scans"][i]["pose"], "truth")).matrix();
-    EXPECT_LT(truth::rotationErrorDegrees(est, tru), 1.0) << i;
-    EXPECT_LT(truth::translationError(est, tru), 0.05) << i;
+    const RelativePoses p = relativeToScanZero(r, truth, i);
+    EXPECT_LT(truth::rotationErrorDegrees(p.estimated, p.truth), 1.0) << i;
+    EXPECT_LT(truth::translationError(p.estimated, p.truth), 0.05) << i;
   }
 }
 
@@ -325,6 +339,30 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   EXPECT_EQ(searched.status, RegistrationStatus::Ok);
   EXPECT_LT(truth::translationError(searched.transform, step), 0.015);
   EXPECT_GT(truth::translationError(slid.transform, step), 0.05);
+}
+
+TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
+  // The first four views of a row of like units, poses unknown. Scan 3 overlaps scans 2 and 1
+  // too little to be registered onto them; onto scan 0 it registers with enough overlap, but
+  // metres along the row, where the sensors of scans 0-2 saw beyond what it puts there. That
+  // registration is failed, so scan 3 is left out rather than merged wrongly.
+  test::ScratchDir dir;
+  simulateViews(dir, 320, 240, true, {}, 8, 31);
+  Session session = readSession(dir.path());
+  session.scans.resize(4);
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  MergeParams params;
+  const MergeResult checked = mergeSession(session, params);
+  ASSERT_EQ(checked.scans.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(checked.scans[i].status, RegistrationStatus::Ok) << i;
+    EXPECT_LT(translationOffTruth(checked, truth, i), 0.05) << i;
+  }
+  EXPECT_NE(checked.scans[3].status, RegistrationStatus::Ok);
+  params.max_seen_through = 1;  // what the sensors saw not asked
+  const MergeResult unchecked = mergeSession(session, params);
+  EXPECT_EQ(unchecked.scans[3].status, RegistrationStatus::Ok);
+  EXPECT_GT(translationOffTruth(unchecked, truth, 3), 0.5);
 }
 
 // The worst disagreement between two scans of `r` that see a common front, in metres: how far
@@ -399,6 +437,21 @@ TEST(Merge, TheClosedStatesPosesDoNotDependOnTheOpenStatesScans) {
   for (std::size_t i = 4; i < 8; ++i) {
     EXPECT_EQ(with_open.scans[i].status, RegistrationStatus::Ok) << i;
     EXPECT_LT((with_open.scans[i].pose.translation() - with_open.scans[i].entry.sensor_pose->translation()).norm(), 0.10) << i;
+  }
+}
+
+TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
+  // Poses unknown: the first open-state scan, taken where the path began again, is registered
+  // against the first closed scans, and the open pass follows it, near the truth.
+  test::ScratchDir dir;
+  simulateViews(dir, 240, 180, true, {0}, 6);
+  const Session session = readSession(dir.path());
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const MergeResult r = mergeSession(session, MergeParams{});
+  ASSERT_EQ(r.scans.size(), 12u);
+  for (std::size_t i = 6; i < 12; ++i) {
+    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
+    EXPECT_LT(translationOffTruth(r, truth, i), 0.05) << i;
   }
 }
 
