@@ -52,7 +52,8 @@ void addMergeCommand(CLI::App& app, Run& run) {
       ok += s.status == RegistrationStatus::Ok;
       statuses.push_back(statusName(s.status));
       if (s.status != RegistrationStatus::Ok && !o->common.quiet)
-        std::fprintf(stderr, "kitchenmap: %s: registration %s, left out of the model\n", s.entry.path.c_str(), statusName(s.status));
+        std::fprintf(stderr, "kitchenmap: %s: registration %s (%s), left out of the model\n", s.entry.path.c_str(),
+                     statusName(s.status), s.why.c_str());
     }
     printFigures({{"scans", r.scans.size()}, {"merged", ok}, {"edges", r.edges}, {"model_points", r.model.size()},
                   {"voxel", r.voxel}, {"statuses", statuses}, {"edge_variance_factor", r.weights.edge_variance_factor},

@@ -1,8 +1,10 @@
 #include "registration/merge.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +22,7 @@ namespace {
 struct Attempt {
   RegistrationResult result;
   std::size_t neighbour = 0;
+  std::string contradiction;  // why a registration that converged was failed; empty otherwise
 };
 
 // The start of registering scan i onto scan j: the sensor poses when both are known, else the
@@ -49,37 +52,42 @@ std::size_t firstNeighbour(std::size_t i, const MergeParams& params) {
   return i > std::size_t(params.neighbours) ? i - std::size_t(params.neighbours) : 0;
 }
 
-// Whether placing scan i at `placement` contradicts what the placed scans around it saw (its
-// neighbours and `target`): more than max_seen_through of its points where one of their sensors
-// saw beyond them, or of theirs where its sensor did. A registration slid along a row of like
-// units overlaps as well as the right one, but the sensors around looked through where it puts
-// the scan (docs/benchmarks.md, issue 8). Only scans prepared as seen from their sensors tell
-// (seenThroughAt); with every sensor pose known, none is.
-bool contradictsViews(const Session& session, std::size_t i, std::size_t target, const Eigen::Isometry3d& placement,
-                      const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& merged,
-                      const std::vector<Eigen::Isometry3d>& poses, const MergeParams& params) {
-  // A scan of the other front state saw the fronts that moved elsewhere: it cannot tell.
-  const auto contradicts = [&](std::size_t j) {
-    return merged[j].status == RegistrationStatus::Ok && session.scans[j].state == session.scans[i].state &&
-           seenThroughAt(*prepared[i], *prepared[j], (poses[j].inverse() * placement).matrix()) > params.max_seen_through;
-  };
-  if (contradicts(target)) return true;
+// What contradicts placing scan i at `placement` (empty: nothing) among the placed scans around
+// it (its neighbours and `target`): more than max_seen_through of its points where one of their
+// sensors saw beyond them, or of theirs where its sensor did. A registration slid along a row of
+// like units overlaps as well as the right one, but the sensors around looked through where it
+// puts the scan (docs/benchmarks.md, issue 8). Only scans prepared as seen from their sensors
+// tell (seenThroughAt); with every sensor pose known, none is.
+std::string contradictionOf(const Session& session, std::size_t i, std::size_t target, const Eigen::Isometry3d& placement,
+                            const std::vector<PreparedCloudPtr>& prepared, const std::vector<MergedScan>& merged,
+                            const std::vector<Eigen::Isometry3d>& poses, const MergeParams& params) {
+  std::vector<std::size_t> around{target};
   for (std::size_t j = firstNeighbour(i, params); j < i; ++j)
-    if (j != target && contradicts(j)) return true;
-  return false;
+    if (j != target) around.push_back(j);
+  for (const std::size_t j : around) {
+    // A scan of the other front state saw the fronts that moved elsewhere: it cannot tell.
+    if (merged[j].status != RegistrationStatus::Ok || session.scans[j].state != session.scans[i].state) continue;
+    const double share = seenThroughAt(*prepared[i], *prepared[j], (poses[j].inverse() * placement).matrix());
+    if (share > params.max_seen_through) {
+      char figures[64];
+      std::snprintf(figures, sizeof figures, "share seen through %.2f, limit %.2f", share, params.max_seen_through);
+      return "registered onto " + session.scans[target].file + ", it contradicts what " + session.scans[j].file +
+             "'s sensor saw: " + figures;
+    }
+  }
+  return {};
 }
 
 // The registration of scan i onto the placed scan j, failed where its placement contradicts
 // what the sensors around saw.
-RegistrationResult registerPlacedScanOnto(const Session& session, std::size_t i, std::size_t j,
-                                          const std::vector<PreparedCloudPtr>& prepared,
-                                          const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
-                                          const MergeParams& params, const std::optional<Eigen::Matrix4d>& start) {
-  RegistrationResult r = registerScanOnto(session, i, j, prepared, params, start);
-  if (r.status == RegistrationStatus::Ok &&
-      contradictsViews(session, i, j, poses[j] * Eigen::Isometry3d(r.transform), prepared, merged, poses, params))
-    r.status = RegistrationStatus::Failed;
-  return r;
+Attempt registerPlacedScanOnto(const Session& session, std::size_t i, std::size_t j, const std::vector<PreparedCloudPtr>& prepared,
+                               const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
+                               const MergeParams& params, const std::optional<Eigen::Matrix4d>& start) {
+  Attempt a{registerScanOnto(session, i, j, prepared, params, start), j, {}};
+  if (a.result.status != RegistrationStatus::Ok) return a;
+  a.contradiction = contradictionOf(session, i, j, poses[j] * Eigen::Isometry3d(a.result.transform), prepared, merged, poses, params);
+  if (!a.contradiction.empty()) a.result.status = RegistrationStatus::Failed;
+  return a;
 }
 
 // The scans that scan i is registered against first: its predecessors, nearest first. The first
@@ -107,8 +115,8 @@ std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size
     const auto start = startFor(session, i, j, poses, estimate_i);
     // Once scan i is placed, a neighbour that it barely overlaps is not worth a registration.
     if (estimate_i && overlapAt(*prepared[i], *prepared[j], *start, params.registration) < params.min_start_overlap) continue;
-    const RegistrationResult r = registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, start);
-    attempts.push_back({r, j});
+    attempts.push_back(registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, start));
+    const RegistrationResult& r = attempts.back().result;
     if (r.status == RegistrationStatus::Ok && !estimate_i) estimate_i = poses[j] * Eigen::Isometry3d(r.transform);
   }
   return attempts;
@@ -136,8 +144,7 @@ std::vector<Attempt> closeLoops(const Session& session, std::size_t i, const std
   if (candidates.size() > std::size_t(params.loop_closures)) candidates.resize(std::size_t(params.loop_closures));
   std::vector<Attempt> attempts;
   for (const auto& [overlap, j] : candidates)
-    attempts.push_back(
-        {registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, (poses[j].inverse() * estimate_i).matrix()), j});
+    attempts.push_back(registerPlacedScanOnto(session, i, j, prepared, merged, poses, params, (poses[j].inverse() * estimate_i).matrix()));
   return attempts;
 }
 
@@ -152,6 +159,15 @@ MergedScan placeFirstScan(const Session& session, std::vector<Eigen::Isometry3d>
 }
 
 bool isOk(const RegistrationResult& r) { return r.status == RegistrationStatus::Ok; }
+
+// Why a scan without a placement is left out, from its best attempt.
+std::string whyLeftOut(const Session& session, const Attempt* best, const MergeParams& params) {
+  if (!best) return "no scan before it was placed to register onto";
+  if (!best->contradiction.empty()) return best->contradiction;
+  char fitness[64];
+  std::snprintf(fitness, sizeof fitness, "fitness %.2f, least %.2f", best->result.fitness, params.registration.min_fitness);
+  return "best registration onto " + session.scans[best->neighbour].file + ": " + statusName(best->result.status) + " (" + fitness + ")";
+}
 
 // Registers scan i against its neighbours and loop closures, adds the successful registrations
 // to `edges`, and places it: at the first successful registration's pose, else at its sensor
@@ -185,6 +201,7 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
     m.fitness = best->result.fitness;
     m.rmse = best->result.rmse;
   }
+  if (!estimate) m.why = whyLeftOut(session, best, params);
   poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
   return m;
 }

@@ -46,6 +46,7 @@ struct MergedScan {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // scan frame -> model frame
   RegistrationStatus status = RegistrationStatus::Failed;  // ok: part of the model
   double fitness = 0, rmse = 0;  // of its best registration against a neighbour (1, 0 for the reference)
+  std::string why;               // when not ok: why it was left out (one line)
 };
 
 struct MergeResult {

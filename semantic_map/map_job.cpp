@@ -270,7 +270,7 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
   merge.registration.threads = params.threads;
   timed(r, "registration and fusion", [&] { r.merged = mergeSession(session, merge); });
   for (const MergedScan& s : r.merged.scans)
-    if (s.status != RegistrationStatus::Ok) r.left_out.push_back(s.entry.file + ": " + statusName(s.status));
+    if (s.status != RegistrationStatus::Ok) r.left_out.push_back(s.entry.file + ": " + statusName(s.status) + " (" + s.why + ")");
   if (r.merged.model.size() == 0) throw InputError(session.directory, "no scan of state closed could be registered: nothing to map");
   levelIfNeeded(r, params);
   if (params.model_resample_step > 0) timed(r, "RMLS resampling", [&] { resampleModels(r.merged, params); });

@@ -32,7 +32,7 @@ struct MapResult {
   std::vector<Ranking> object_classes;  // one per environment.objects (empty rankings without a model)
   nlohmann::json map;                   // semantic_map.json (formats.md section 2)
   std::vector<std::pair<std::string, double>> timings;  // stage, seconds
-  std::vector<std::string> left_out;    // "file: status" of the scans not merged
+  std::vector<std::string> left_out;    // "file: status (why)" of the scans not merged
 };
 
 // `config`: the effective configuration, stored in the map's provenance. InputError when no scan

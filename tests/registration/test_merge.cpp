@@ -359,6 +359,7 @@ TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
     EXPECT_LT(translationOffTruth(checked, truth, i), 0.05) << i;
   }
   EXPECT_NE(checked.scans[3].status, RegistrationStatus::Ok);
+  EXPECT_NE(checked.scans[3].why.find("sensor saw"), std::string::npos) << checked.scans[3].why;
   params.max_seen_through = 1;  // what the sensors saw not asked
   const MergeResult unchecked = mergeSession(session, params);
   EXPECT_EQ(unchecked.scans[3].status, RegistrationStatus::Ok);
