@@ -184,6 +184,7 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
                             const EvaluationParams& p) {
   std::size_t matched = 0, correct = 0, seen = 0, matched_seen = 0;
   std::vector<char> used(objects.size(), 0);
+  nlohmann::json per_object = nlohmann::json::array();
   for (const auto& g : truth.at("objects")) {
     // Ground truths written before objects had a count of the points seen on them count all.
     const bool is_seen = g.value("seen_points", p.min_object_points) >= p.min_object_points;
@@ -196,13 +197,19 @@ nlohmann::json scoreObjects(const nlohmann::json& truth, const nlohmann::json& o
       const double d = (t * vectorFromJson(objects[i]["centroid"]) - gc).norm();
       if (d <= best_distance) best_distance = d, best = i;
     }
-    if (!best) continue;
-    used[*best] = 1;
-    ++matched;
-    matched_seen += is_seen;
-    correct += objects[*best].value("class", "") == g.at("class").get<std::string>();
+    nlohmann::json result = {{"class", g.at("class")}, {"seen", is_seen}, {"mapped_class", nullptr}, {"distance", nullptr}};
+    if (best) {
+      used[*best] = 1;
+      ++matched;
+      matched_seen += is_seen;
+      result["mapped_class"] = objects[*best].value("class", "");
+      result["distance"] = best_distance;
+      correct += result["mapped_class"] == g.at("class");
+    }
+    per_object.push_back(result);
   }
-  return {{"objects_seen", seen},
+  return {{"objects", per_object},
+          {"objects_seen", seen},
           {"objects_mapped", objects.size()},
           {"object_recall", share(matched_seen, seen)},
           {"object_precision", share(matched, objects.size())},

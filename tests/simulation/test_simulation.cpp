@@ -245,6 +245,22 @@ TEST(Evaluate, AShiftedFrontStopsMatching) {
   EXPECT_LT(s["front_recall"].get<double>(), 1.0);
 }
 
+TEST(Evaluate, EachTrueObjectTellsWhatItWasMappedAs) {
+  const nlohmann::json truth = simulatedTruth();
+  ASSERT_GE(truth["objects"].size(), 2u);
+  nlohmann::json map = perfectMap(truth);
+  const std::string other = truth["objects"][1]["class"] == "mug" ? "bowl" : "mug";
+  map["objects"][1]["class"] = other;
+  map["objects"].erase(0);
+  const nlohmann::json s = evaluateMap(truth, map, "map");
+  ASSERT_EQ(s["objects"].size(), truth["objects"].size());
+  EXPECT_TRUE(s["objects"][0]["mapped_class"].is_null());
+  EXPECT_EQ(s["objects"][0]["class"], truth["objects"][0]["class"]);
+  EXPECT_EQ(s["objects"][1]["mapped_class"], other);
+  EXPECT_LT(s["objects"][1]["distance"].get<double>(), 1e-6);
+  EXPECT_DOUBLE_EQ(s["object_class_accuracy"].get<double>(), 1.0 - 1.0 / double(truth["objects"].size() - 1));
+}
+
 // Recall counts the objects the scans hit at least min_object_points times, as it counts the
 // fronts they saw: a mug behind a bottle in every view is no miss; a seen one is.
 TEST(Evaluate, AnObjectTheScansDidNotSeeIsNoMiss) {
