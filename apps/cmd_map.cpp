@@ -48,7 +48,7 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_option("--loop-closures", o->map.merge.loop_closures, "Earlier scans beyond those it is also registered against")->capture_default_str()->group("Registration");
   sub->add_option("--max-seen-through", o->map.merge.max_seen_through,
                   "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed neighbour's sensor saw beyond them")
-      ->capture_default_str()->group("Registration");
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group("Registration");
   sub->add_option("--model-normal-radius", o->map.merge.model_normal_radius, "Neighbourhood of the fused model's normals (m)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
   addRegistrationOptions(*sub, o->map.merge.registration);

@@ -29,7 +29,7 @@ void addMergeCommand(CLI::App& app, Run& run) {
   sub->add_option("--loop-closures", o->merge.loop_closures, "Earlier, non-neighbouring scans each scan is also registered against when they overlap")->capture_default_str();
   sub->add_option("--max-seen-through", o->merge.max_seen_through,
                   "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed neighbour's sensor saw beyond them")
-      ->capture_default_str();
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--model-voxel", o->merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--model-normal-radius", o->merge.model_normal_radius, "Neighbourhood radius of the fused model's normals in metres")->capture_default_str();
   sub->add_option("--prior-sigma", o->merge.prior_sigma,
