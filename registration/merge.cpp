@@ -78,7 +78,7 @@ std::string contradictionOf(const Session& session, std::size_t i, std::size_t t
   return {};
 }
 
-// The registration of scan i onto the placed scan j, failed where its placement contradicts
+// The registration of scan i onto scan j (placed, or at its sensor pose), failed where its placement contradicts
 // what the sensors around saw.
 Attempt registerPlacedScanOnto(const Session& session, std::size_t i, std::size_t j, const std::vector<PreparedCloudPtr>& prepared,
                                const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
@@ -103,6 +103,14 @@ std::vector<std::size_t> neighboursOf(const Session& session, std::size_t i, con
   return out;
 }
 
+// Scan i is registered onto the placed scans before it and, where both sensor poses are known,
+// onto one left out too (it lies at its sensor pose): a scan that overlaps its predecessors too
+// little would otherwise cut off every scan after it, and a later scan's registration can still
+// join it to the model.
+bool canRegisterOnto(const Session& session, const std::vector<MergedScan>& merged, std::size_t i, std::size_t j) {
+  return merged[j].status == RegistrationStatus::Ok || (session.scans[i].sensor_pose && session.scans[j].sensor_pose);
+}
+
 // Registers scan i against its earlier neighbours; returns its edges and best attempt.
 std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size_t i,
                                                const std::vector<PreparedCloudPtr>& prepared,
@@ -111,7 +119,7 @@ std::vector<Attempt> registerAgainstNeighbours(const Session& session, std::size
                                                std::optional<Eigen::Isometry3d>& estimate_i) {
   std::vector<Attempt> attempts;
   for (const std::size_t j : neighboursOf(session, i, params)) {
-    if (merged[j].status != RegistrationStatus::Ok) continue;
+    if (!canRegisterOnto(session, merged, i, j)) continue;
     const auto start = startFor(session, i, j, poses, estimate_i);
     // Once scan i is placed, a neighbour that it barely overlaps is not worth a registration.
     if (estimate_i && overlapAt(*prepared[i], *prepared[j], *start, params.registration) < params.min_start_overlap) continue;
@@ -172,8 +180,9 @@ std::string whyLeftOut(const Session& session, const Attempt* best, const MergeP
 // Registers scan i against its neighbours and loop closures, adds the successful registrations
 // to `edges`, and places it: at the first successful registration's pose, else at its sensor
 // pose or its predecessor's (then it is left out of the model, with its best attempt's status).
+// A left-out scan that it registered onto is joined to the model by that registration.
 MergedScan placeScan(const Session& session, std::size_t i, const std::vector<PreparedCloudPtr>& prepared,
-                     const std::vector<MergedScan>& merged, const MergeParams& params,
+                     std::vector<MergedScan>& merged, const MergeParams& params,
                      std::vector<Eigen::Isometry3d>& poses, std::vector<PoseGraphEdge>& edges) {
   std::optional<Eigen::Isometry3d> estimate;
   std::vector<Attempt> attempts = registerAgainstNeighbours(session, i, prepared, merged, poses, params, estimate);
@@ -192,6 +201,13 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
   const Attempt* best = nullptr;
   for (const Attempt& a : attempts) {
     if (isOk(a.result)) edges.push_back({i, a.neighbour, Eigen::Isometry3d(a.result.transform), a.result.information});
+    if (isOk(a.result) && merged[a.neighbour].status != RegistrationStatus::Ok) {
+      MergedScan& joined = merged[a.neighbour];
+      joined.status = RegistrationStatus::Ok;
+      joined.fitness = a.result.fitness;
+      joined.rmse = a.result.rmse;
+      joined.why.clear();
+    }
     if (!best || isOk(a.result) > isOk(best->result) ||
         (isOk(a.result) == isOk(best->result) && a.result.fitness > best->result.fitness))
       best = &a;

@@ -366,6 +366,23 @@ TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
   EXPECT_GT(translationOffTruth(unchecked, truth, 3), 0.5);
 }
 
+TEST(Merge, AScanThatOverlapsItsPredecessorsTooLittleIsJoinedByTheScanAfterIt) {
+  // Sensor poses known. Scan 3 of this row registers onto scans 2 and 1 below the least fitness;
+  // scan 4 registers onto scan 3, lying at its sensor pose, and so joins it to the model. Before,
+  // scan 3 was left out and scan 4, too far from scans 1 and 2, with it.
+  test::ScratchDir dir;
+  simulateViews(dir, 320, 240, false, {}, 8, 31);
+  Session session = readSession(dir.path());
+  session.scans.resize(5);
+  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const MergeResult r = mergeSession(session, MergeParams{});
+  ASSERT_EQ(r.scans.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
+    EXPECT_LT(translationOffTruth(r, truth, i), 0.03) << i;
+  }
+}
+
 // The worst disagreement between two scans of `r` that see a common front, in metres: how far
 // apart their poses put the centre of that front (of those both sensors are within 3 m of).
 double worstDisagreementOnFronts(const MergeResult& r, const nlohmann::json& truth) {
