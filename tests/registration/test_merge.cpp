@@ -341,16 +341,27 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   EXPECT_GT(truth::translationError(slid.transform, step), 0.05);
 }
 
+// The first `views` of eight along seed 31's row, where scan 3 overlaps scans 2 and 1 too little
+// to register onto them, and the ground truth.
+struct RowStart {
+  Session session;
+  nlohmann::json truth;
+};
+
+RowStart startOfSeed31sRow(const test::ScratchDir& dir, bool hide_poses, std::size_t views) {
+  simulateViews(dir, 320, 240, hide_poses, {}, 8, 31);
+  RowStart row{readSession(dir.path()), nlohmann::json::parse(test::readText(dir.file("ground_truth.json")))};
+  row.session.scans.resize(views);
+  return row;
+}
+
 TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
   // The first four views of a row of like units, poses unknown. Scan 3 overlaps scans 2 and 1
   // too little to be registered onto them; onto scan 0 it registers with enough overlap, but
   // metres along the row, where the sensors of scans 0-2 saw beyond what it puts there. That
   // registration is failed, so scan 3 is left out rather than merged wrongly.
   test::ScratchDir dir;
-  simulateViews(dir, 320, 240, true, {}, 8, 31);
-  Session session = readSession(dir.path());
-  session.scans.resize(4);
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = startOfSeed31sRow(dir, true, 4);
   MergeParams params;
   const MergeResult checked = mergeSession(session, params);
   ASSERT_EQ(checked.scans.size(), 4u);
@@ -371,10 +382,7 @@ TEST(Merge, AScanThatOverlapsItsPredecessorsTooLittleIsJoinedByTheScanAfterIt) {
   // scan 4 registers onto scan 3, lying at its sensor pose, and so joins it to the model. Before,
   // scan 3 was left out and scan 4, too far from scans 1 and 2, with it.
   test::ScratchDir dir;
-  simulateViews(dir, 320, 240, false, {}, 8, 31);
-  Session session = readSession(dir.path());
-  session.scans.resize(5);
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = startOfSeed31sRow(dir, false, 5);
   const MergeResult r = mergeSession(session, MergeParams{});
   ASSERT_EQ(r.scans.size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) {
