@@ -78,8 +78,8 @@ std::string contradictionOf(const Session& session, std::size_t i, std::size_t t
   return {};
 }
 
-// The registration of scan i onto scan j (placed, or at its sensor pose), failed where its placement contradicts
-// what the sensors around saw.
+// The registration of scan i onto scan j (placed, or at its sensor pose), failed where its
+// placement contradicts what the sensors around saw.
 Attempt registerPlacedScanOnto(const Session& session, std::size_t i, std::size_t j, const std::vector<PreparedCloudPtr>& prepared,
                                const std::vector<MergedScan>& merged, const std::vector<Eigen::Isometry3d>& poses,
                                const MergeParams& params, const std::optional<Eigen::Matrix4d>& start) {

@@ -3,7 +3,9 @@
 // registered against up to `neighbours` scans before it (with the sensor poses as starts where
 // known; the first scan of a second pass without one also against the first scans, where the
 // path began) and against up to `loop_closures` earlier scans it overlaps once placed, and a
-// registration that puts it where the placed neighbours' sensors saw through is failed; the poses are
+// registration that puts it where the placed neighbours' sensors saw through is failed (with
+// both sensor poses known, a scan left out is still a target, and a later scan's registration
+// onto it joins it to the model); the poses are
 // refined jointly by a pose graph (first the state of the first scan, from its own scans' edges,
 // then the other state's scans with those held; optionally its edges are then registered again,
 // finer, and it is solved once more: edge_refinement.h), and the scans whose registration succeeded are
@@ -45,7 +47,9 @@ struct MergedScan {
   ScanEntry entry;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // scan frame -> model frame
   RegistrationStatus status = RegistrationStatus::Failed;  // ok: part of the model
-  double fitness = 0, rmse = 0;  // of its best registration against a neighbour (1, 0 for the reference)
+  // Of its best registration against a neighbour, or of the later scan's that joined it (1, 0
+  // for the reference).
+  double fitness = 0, rmse = 0;
   std::string why;               // when not ok: why it was left out (one line)
 };
 
