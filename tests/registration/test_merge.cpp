@@ -230,10 +230,15 @@ TEST(Merge, RefinesNoisyPriorsAndWritesModelAndPoses) {
   EXPECT_TRUE(poses["scans"][1]["pose"].contains("quaternion_xyzw"));
 }
 
+struct SimulatedViews {
+  Session session;
+  nlohmann::json truth;  // ground_truth.json
+};
+
 // A small simulated session of `views` views along the cabinet row (again with `open_fronts`
-// opened, when any).
-void simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts,
-                   int views = 3, unsigned seed = 1) {
+// opened, when any), as read back, and its ground truth.
+SimulatedViews simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide_poses, std::vector<int> open_fronts,
+                             int views = 3, unsigned seed = 1) {
   sim::SimulationParams simulation;
   simulation.kitchen.seed = simulation.seed = seed;
   simulation.sensor.columns = columns;
@@ -242,6 +247,7 @@ void simulateViews(const test::ScratchDir& dir, int columns, int rows, bool hide
   simulation.hide_poses = hide_poses;
   simulation.kitchen.open_fronts = std::move(open_fronts);
   sim::simulateSession(simulation, dir.path());
+  return {readSession(dir.path()), nlohmann::json::parse(test::readText(dir.file("ground_truth.json")))};
 }
 
 // Scan i's pose relative to scan 0 in `r` and in the simulator's ground truth.
@@ -262,9 +268,7 @@ double translationOffTruth(const MergeResult& r, const nlohmann::json& truth, st
 
 TEST(Merge, ASimulatedKitchenWithHiddenPosesComesOutAsSimulated) {
   test::ScratchDir dir;
-  simulateViews(dir, 320, 240, true, {});
-  const Session session = readSession(dir.path());
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = simulateViews(dir, 320, 240, true, {});
   const MergeResult r = mergeSession(session, MergeParams{});
   ASSERT_EQ(r.scans.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -282,9 +286,7 @@ struct NeighbourViews {
 };
 
 NeighbourViews neighbourViews(test::ScratchDir& dir) {
-  simulateViews(dir, 320, 240, false, {}, 8, 2);
-  const Session session = readSession(dir.path());
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = simulateViews(dir, 320, 240, false, {}, 8, 2);
   return {loadScan(session.scans[1]).data, loadScan(session.scans[0]).data,
           (poseFromJson(truth["scans"][0]["pose"], "truth").inverse() * poseFromJson(truth["scans"][1]["pose"], "truth")).matrix()};
 }
@@ -327,9 +329,7 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   // where scan 2's sensor saw beyond them; the slide search finds the pose that contradicts
   // neither view, within a few millimetres of the true step.
   test::ScratchDir dir;
-  simulateViews(dir, 320, 240, true, {}, 8, 2);
-  const Session session = readSession(dir.path());
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = simulateViews(dir, 320, 240, true, {}, 8, 2);
   const Eigen::Matrix4d step =
       (poseFromJson(truth["scans"][2]["pose"], "truth").inverse() * poseFromJson(truth["scans"][3]["pose"], "truth")).matrix();
   const CloudData source = loadScan(session.scans[3]).data, target = loadScan(session.scans[2]).data;
@@ -343,14 +343,8 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
 
 // The first `views` of eight along seed 31's row, where scan 3 overlaps scans 2 and 1 too little
 // to register onto them, and the ground truth.
-struct RowStart {
-  Session session;
-  nlohmann::json truth;
-};
-
-RowStart startOfSeed31sRow(const test::ScratchDir& dir, bool hide_poses, std::size_t views) {
-  simulateViews(dir, 320, 240, hide_poses, {}, 8, 31);
-  RowStart row{readSession(dir.path()), nlohmann::json::parse(test::readText(dir.file("ground_truth.json")))};
+SimulatedViews startOfSeed31sRow(const test::ScratchDir& dir, bool hide_poses, std::size_t views) {
+  SimulatedViews row = simulateViews(dir, 320, 240, hide_poses, {}, 8, 31);
   row.session.scans.resize(views);
   return row;
 }
@@ -421,9 +415,7 @@ TEST(Merge, EdgesRegisteredAgainFinelyBringFarScansOfTheRowTogether) {
   // put one front centimetres apart. Registered again from the graph's poses, on more points of
   // a finer reduction without matches onto the views' borders, the edges bring them together.
   test::ScratchDir dir;
-  simulateViews(dir, 320, 240, false, {}, 8, 2);
-  const Session session = readSession(dir.path());
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = simulateViews(dir, 320, 240, false, {}, 8, 2);
   MergeParams params;
   const double coarse = worstDisagreementOnFronts(mergeSession(session, params), truth);
   params.edge_refinement.model_points = 60000;
@@ -436,8 +428,7 @@ TEST(Merge, TheOpenStatePassIsPlacedWhereThePathBeganAgain) {
   // The first open-state scan's predecessors are the last closed ones, at the far end of the row:
   // it is registered from its sensor pose against the closed scans it overlaps.
   test::ScratchDir dir;
-  simulateViews(dir, 160, 120, false, {0}, 8);
-  const MergeResult r = mergeSession(readSession(dir.path()), MergeParams{});
+  const MergeResult r = mergeSession(simulateViews(dir, 160, 120, false, {0}, 8).session, MergeParams{});
   ASSERT_EQ(r.scans.size(), 16u);
   for (const MergedScan& s : r.scans) {
     EXPECT_EQ(s.status, RegistrationStatus::Ok) << s.entry.file;
@@ -450,8 +441,7 @@ TEST(Merge, TheClosedStatesPosesDoNotDependOnTheOpenStatesScans) {
   // The open-state scans see fronts that moved; they are placed against the closed state's scans
   // without bending them, so the closed model comes out as it would without them.
   test::ScratchDir dir;
-  simulateViews(dir, 160, 120, false, {0}, 4);
-  const Session both = readSession(dir.path());
+  const Session both = simulateViews(dir, 160, 120, false, {0}, 4).session;
   Session closed = both;
   closed.scans.erase(std::remove_if(closed.scans.begin(), closed.scans.end(),
                                     [](const ScanEntry& e) { return e.state == FrontState::Open; }),
@@ -470,9 +460,7 @@ TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
   // Poses unknown: the first open-state scan, taken where the path began again, is registered
   // against the first closed scans, and the open pass follows it, near the truth.
   test::ScratchDir dir;
-  simulateViews(dir, 240, 180, true, {0}, 6);
-  const Session session = readSession(dir.path());
-  const auto truth = nlohmann::json::parse(test::readText(dir.file("ground_truth.json")));
+  const auto [session, truth] = simulateViews(dir, 240, 180, true, {0}, 6);
   const MergeResult r = mergeSession(session, MergeParams{});
   ASSERT_EQ(r.scans.size(), 12u);
   for (std::size_t i = 6; i < 12; ++i) {
@@ -483,8 +471,7 @@ TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
 
 TEST(Merge, TrustedPosesFuseEachFrontStateIntoItsOwnModel) {
   test::ScratchDir dir;
-  simulateViews(dir, 160, 120, false, {0});
-  const Session session = readSession(dir.path());
+  const Session session = simulateViews(dir, 160, 120, false, {0}).session;
   MergeParams params;
   params.trust_poses = true;
   const MergeResult r = mergeSession(session, params);
