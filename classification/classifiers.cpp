@@ -49,6 +49,20 @@ std::vector<std::vector<double>> scaledAll(const Scaling& s, const std::vector<s
   return out;
 }
 
+// The rows of fold `fold` of k-fold cross-validation over groups (group g in fold g % folds) and
+// the rest.
+struct FoldRows {
+  std::vector<std::size_t> train, test;
+};
+FoldRows foldRows(const LabelledSet& set, int folds, int fold) {
+  FoldRows out;
+  for (std::size_t i = 0; i < set.labels.size(); ++i) {
+    const int group = set.groups.empty() ? int(i) : set.groups[i];
+    (group % folds == fold ? out.test : out.train).push_back(i);
+  }
+  return out;
+}
+
 // ---- libsvm ----
 
 // libsvm's sparse rows, kept alive with the problem.
@@ -88,6 +102,25 @@ svm_parameter rbfParameters(double c, double gamma, bool probability) {
 }
 
 void quiet(const char*) {}
+
+// The accuracy of an SVM with parameters `p` in cross-validation over the set's groups (meshes):
+// the samples of one mesh resemble each other, so folds that split them reward fitting the
+// training meshes closely over telling new ones apart. `x`: the set's features, scaled.
+double groupedAccuracy(const std::vector<std::vector<double>>& x, const LabelledSet& set, const svm_parameter& p, int folds) {
+  std::size_t right = 0;
+  for (int fold = 0; fold < folds; ++fold) {
+    const auto [train, test] = foldRows(set, folds, fold);
+    if (train.empty() || test.empty()) continue;
+    std::vector<std::vector<double>> train_x;
+    std::vector<int> train_y;
+    for (std::size_t i : train) train_x.push_back(x[i]), train_y.push_back(set.labels[i]);
+    const SvmRows rows(train_x, train_y);
+    svm_model* model = svm_train(&rows.problem, &p);
+    for (std::size_t i : test) right += int(svm_predict(model, SvmRows::toNodes(x[i]).data())) == set.labels[i];
+    svm_free_and_destroy_model(&model);
+  }
+  return double(right) / double(x.size());
+}
 
 // libsvm writes and reads models as files only: through a temporary file of this process's own.
 std::string temporaryModelPath() {
@@ -130,22 +163,18 @@ class SvmClassifier : public Classifier {
   void train(const LabelledSet& set) override {
     classes_ = set.classes;
     scaling_.fit(set);
-    const SvmRows rows(scaledAll(scaling_, set.features), set.labels);
-    std::vector<double> predicted(set.labels.size());
+    const std::vector<std::vector<double>> x = scaledAll(scaling_, set.features);
+    const SvmRows rows(x, set.labels);
     best_accuracy_ = -1;
     c_ = params_.c_grid.front(), gamma_ = params_.gamma_grid.front();
     const bool search = params_.c_grid.size() * params_.gamma_grid.size() > 1;
+    // The grids ascend: of parameters that cross-validate equally well, the smallest C and gamma win.
     for (double c : search ? params_.c_grid : std::vector<double>{})
       for (double gamma : params_.gamma_grid) {
-        std::srand(unsigned(params_.seed));  // libsvm shuffles the folds with rand()
-        const svm_parameter p = rbfParameters(c, gamma, false);
-        svm_cross_validation(&rows.problem, &p, params_.folds, predicted.data());
-        std::size_t right = 0;
-        for (std::size_t i = 0; i < predicted.size(); ++i) right += int(predicted[i]) == set.labels[i];
-        const double accuracy = double(right) / double(predicted.size());
+        const double accuracy = groupedAccuracy(x, set, rbfParameters(c, gamma, false), params_.folds);
         if (accuracy > best_accuracy_) best_accuracy_ = accuracy, c_ = c, gamma_ = gamma;
       }
-    std::srand(unsigned(params_.seed));
+    std::srand(unsigned(params_.seed));  // libsvm's probability estimates shuffle with rand()
     const svm_parameter p = rbfParameters(c_, gamma_, true);
     svm_model* trained = svm_train(&rows.problem, &p);
     text_ = modelText(trained);  // the trained model points into `rows`; keep the loaded copy
@@ -362,11 +391,7 @@ LabelledSet subset(const LabelledSet& set, const std::vector<std::size_t>& rows)
 Confusion crossValidate(const LabelledSet& set, int folds, const std::function<std::unique_ptr<Classifier>()>& make) {
   Confusion confusion = emptyConfusion(set.classes);
   for (int fold = 0; fold < folds; ++fold) {
-    std::vector<std::size_t> train, test;
-    for (std::size_t i = 0; i < set.labels.size(); ++i) {
-      const int group = set.groups.empty() ? int(i) : set.groups[i];
-      (group % folds == fold ? test : train).push_back(i);
-    }
+    const auto [train, test] = foldRows(set, folds, fold);
     if (train.empty() || test.empty()) continue;
     const std::unique_ptr<Classifier> c = make();
     c->train(subset(set, train));

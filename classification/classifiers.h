@@ -1,7 +1,7 @@
 #pragma once
 // Classifiers over feature vectors, behind one interface so that they can be compared on the same
 // split (Rusu et al. compare an SVM with other learners): a libsvm SVM (RBF kernel, C and gamma
-// chosen by a grid search with k-fold cross-validation, probability outputs), k nearest
+// chosen by a grid search with k-fold cross-validation over groups, probability outputs), k nearest
 // neighbours, and Gaussian naive Bayes. Features are scaled to [0, 1] from the training set first
 // (the scaling is part of the model): each one on its own, but the bins of a histogram together.
 #include <cstdint>
@@ -30,7 +30,7 @@ struct LabelledSet {
 struct SvmParams {
   std::vector<double> c_grid = {1, 4, 16, 64, 256};
   std::vector<double> gamma_grid = {0.0005, 0.002, 0.008, 0.032, 0.128};  // RBF width on features scaled to [0, 1]
-  int folds = 5;
+  int folds = 5;  // cross-validation over groups (meshes) that picks C and gamma from the grids
   std::uint64_t seed = 1;
 };
 

@@ -181,6 +181,38 @@ TEST(Classifiers, AHistogramsRareBinsDoNotDrownTheFeatureThatTellsTheClasses) {
   EXPECT_LT(accuracy(train), 0.8);
 }
 
+// Groups of near copies, as the samples of one mesh are; the class is x0 > 0.5 except in one
+// group of four, whose copies carry the other class.
+LabelledSet groupsOfCopies(int groups, int copies, Random& random) {
+  LabelledSet set;
+  set.classes = {"left", "right"};
+  for (int g = 0; g < groups; ++g) {
+    const double x0 = random.uniform(), x1 = random.uniform();
+    const int label = (x0 > 0.5) != (g % 4 == 3);
+    for (int k = 0; k < copies; ++k) {
+      set.features.push_back({x0 + 0.002 * random.gaussian(), x1 + 0.002 * random.gaussian()});
+      set.labels.push_back(label);
+      set.groups.push_back(g);
+    }
+  }
+  return set;
+}
+
+// Cross-validation that split a group's copies across folds would reward the narrowest kernel,
+// which remembers every group and guesses new ones by their nearest neighbours; over groups, the
+// smooth boundary at x0 = 0.5 wins and holds on groups never seen.
+TEST(Classifiers, TheSvmsParametersAreChosenOnGroupsItDidNotSee) {
+  Random random(6, 0);
+  const LabelledSet train = groupsOfCopies(80, 6, random), test = groupsOfCopies(200, 1, random);
+  SvmParams params;
+  params.c_grid = {1, 16, 256};
+  params.gamma_grid = {0.5, 2, 8, 128, 2048};
+  const std::unique_ptr<Classifier> svm = makeSvmClassifier(params);
+  svm->train(train);
+  EXPECT_LE(svm->trainingReport()["gamma"].get<double>(), 8.0);
+  EXPECT_GT(confusionOf(*svm, test).accuracy(), 0.68);  // three of four groups follow x0
+}
+
 TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   test::ScratchDir dir;
   for (const char* cls : {"plate", "bottle"})
