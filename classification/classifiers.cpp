@@ -9,6 +9,8 @@
 #include <fstream>
 #include <numeric>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include <libsvm/svm.h>
 #include <unistd.h>
@@ -168,12 +170,17 @@ class SvmClassifier : public Classifier {
     best_accuracy_ = -1;
     c_ = params_.c_grid.front(), gamma_ = params_.gamma_grid.front();
     const bool search = params_.c_grid.size() * params_.gamma_grid.size() > 1;
-    // The grids ascend: of parameters that cross-validate equally well, the smallest C and gamma win.
+    std::vector<std::pair<double, double>> grid;  // (C, gamma)
     for (double c : search ? params_.c_grid : std::vector<double>{})
-      for (double gamma : params_.gamma_grid) {
-        const double accuracy = groupedAccuracy(x, set, rbfParameters(c, gamma, false), params_.folds);
-        if (accuracy > best_accuracy_) best_accuracy_ = accuracy, c_ = c, gamma_ = gamma;
-      }
+      for (double gamma : params_.gamma_grid) grid.push_back({c, gamma});
+    // libsvm trains without probabilities on no shared state, so the grid's points run in parallel.
+    std::vector<double> accuracy(grid.size());
+#pragma omp parallel for schedule(dynamic)
+    for (long k = 0; k < long(grid.size()); ++k)
+      accuracy[k] = groupedAccuracy(x, set, rbfParameters(grid[k].first, grid[k].second, false), params_.folds);
+    // The grids ascend: of parameters that cross-validate equally well, the smallest C and gamma win.
+    for (std::size_t k = 0; k < grid.size(); ++k)
+      if (accuracy[k] > best_accuracy_) best_accuracy_ = accuracy[k], std::tie(c_, gamma_) = grid[k];
     std::srand(unsigned(params_.seed));  // libsvm's probability estimates shuffle with rand()
     const svm_parameter p = rbfParameters(c_, gamma_, true);
     svm_model* trained = svm_train(&rows.problem, &p);
