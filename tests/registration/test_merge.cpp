@@ -255,10 +255,14 @@ struct RelativePoses {
   Eigen::Matrix4d estimated, truth;
 };
 
+// Scan `to`'s true pose in scan `from`'s frame.
+Eigen::Matrix4d trueRelativePose(const nlohmann::json& truth, std::size_t from, std::size_t to) {
+  const auto pose = [&](std::size_t i) { return poseFromJson(truth["scans"][i]["pose"], "truth"); };
+  return (pose(from).inverse() * pose(to)).matrix();
+}
+
 RelativePoses relativeToScanZero(const MergeResult& r, const nlohmann::json& truth, std::size_t i) {
-  const Eigen::Isometry3d true0 = poseFromJson(truth["scans"][0]["pose"], "truth");
-  return {(r.scans[0].pose.inverse() * r.scans[i].pose).matrix(),
-          (true0.inverse() * poseFromJson(truth["scans"][i]["pose"], "truth")).matrix()};
+  return {(r.scans[0].pose.inverse() * r.scans[i].pose).matrix(), trueRelativePose(truth, 0, i)};
 }
 
 double translationOffTruth(const MergeResult& r, const nlohmann::json& truth, std::size_t i) {
@@ -288,7 +292,7 @@ struct NeighbourViews {
 NeighbourViews neighbourViews(test::ScratchDir& dir) {
   const auto [session, truth] = simulateViews(dir, 320, 240, false, {}, 8, 2);
   return {loadScan(session.scans[1]).data, loadScan(session.scans[0]).data,
-          (poseFromJson(truth["scans"][0]["pose"], "truth").inverse() * poseFromJson(truth["scans"][1]["pose"], "truth")).matrix()};
+          trueRelativePose(truth, 0, 1)};
 }
 
 TEST(Merge, MatchesOntoTheBorderOfAViewDoNotShortenTheStepToTheNext) {
@@ -330,8 +334,7 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   // neither view, within a few millimetres of the true step.
   test::ScratchDir dir;
   const auto [session, truth] = simulateViews(dir, 320, 240, true, {}, 8, 2);
-  const Eigen::Matrix4d step =
-      (poseFromJson(truth["scans"][2]["pose"], "truth").inverse() * poseFromJson(truth["scans"][3]["pose"], "truth")).matrix();
+  const Eigen::Matrix4d step = trueRelativePose(truth, 2, 3);
   const CloudData source = loadScan(session.scans[3]).data, target = loadScan(session.scans[2]).data;
   RegistrationParams params;
   const RegistrationResult searched = registerClouds(source, target, params, std::nullopt, true);
