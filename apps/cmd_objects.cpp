@@ -55,6 +55,8 @@ struct TrainOptions {
   int folds = 5;
   bool json = false;
   SampleParams sampling;
+  int cut_views = 3;             // views cut off at the top per mesh and noise level; 0: no classifier for them
+  double min_kept_share = 0.4;
   FeatureParams features;
   CommonOptions common;
 };
@@ -70,7 +72,7 @@ struct SameObjectOptions {
 
 struct ClassifyOptions {
   std::string model, cloud;
-  bool json = false;
+  bool json = false, top_out_of_view = false;
   CommonOptions common;
 };
 
@@ -103,35 +105,54 @@ std::function<std::unique_ptr<Classifier>()> sameKind(const std::string& kind, c
   return [kind, chosen] { return makeClassifier(kind, chosen); };
 }
 
+struct TrainedClassifier {
+  std::unique_ptr<Classifier> classifier;
+  Confusion confusion;  // of cross-validation over meshes, with the parameters it chose
+};
+
+TrainedClassifier trainedOn(const LabelledSet& set, const TrainOptions& o, const std::string& what) {
+  SvmParams svm;
+  svm.seed = o.common.seed;
+  svm.folds = o.folds;
+  TrainedClassifier out{makeClassifier(o.classifier, svm), {}};
+  {
+    Progress progress("train " + o.classifier + what, 1);
+    out.classifier->train(set);
+  }
+  Progress progress("cross-validation over meshes" + what, 1);
+  out.confusion = crossValidate(set, o.folds, sameKind(o.classifier, *out.classifier, o.common.seed));
+  return out;
+}
+
 int train(TrainOptions& o) {
   o.sampling.seed = o.features.seed = o.common.seed;
   o.sampling.normalisation = o.units.normalisation();
   const std::vector<MeshFile> meshes = findTrainingMeshes(o.dirs);
   const LabelledSet set = trainingSet(meshes, o.sampling, o.features, o.common.threads);
-  SvmParams svm;
-  svm.seed = o.common.seed;
-  svm.folds = o.folds;
+  TrainedClassifier whole = trainedOn(set, o, "");
   ObjectModel model;
   model.features = o.features;
-  model.classifier = makeClassifier(o.classifier, svm);
+  model.classifier = std::move(whole.classifier);
   model.round_classes = roundClasses(meshes, o.sampling.normalisation);
-  {
-    Progress progress("train " + o.classifier, 1);
-    model.classifier->train(set);
-  }
-  Confusion confusion;
-  {
-    Progress progress("cross-validation over meshes", 1);
-    confusion = crossValidate(set, o.folds, sameKind(o.classifier, *model.classifier, o.common.seed));
-  }
   model.training = {{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
                     {"directories", o.dirs}, {"classifier", model.classifier->trainingReport()},
-                    {"cross_validation_over_meshes", confusion.toJson()}};
+                    {"cross_validation_over_meshes", whole.confusion.toJson()}};
+  nlohmann::json figures = {{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
+                            {"round_classes", model.round_classes}, {"accuracy", whole.confusion.accuracy()},
+                            {"classifier", model.classifier->trainingReport()}};
+  if (o.cut_views > 0) {
+    const LabelledSet cut_set = trainingSet(meshes, cutOffViews(o.sampling, o.cut_views, o.min_kept_share), o.features, o.common.threads);
+    TrainedClassifier cut = trainedOn(cut_set, o, ", views cut off at the top");
+    model.top_out_of_view_classifier = std::move(cut.classifier);
+    model.training["top_out_of_view"] = {{"samples", cut_set.features.size()}, {"min_kept_share", o.min_kept_share},
+                                         {"classifier", model.top_out_of_view_classifier->trainingReport()},
+                                         {"cross_validation_over_meshes", cut.confusion.toJson()}};
+    figures["top_out_of_view"] = {{"samples", cut_set.features.size()}, {"accuracy", cut.confusion.accuracy()},
+                                  {"classifier", model.top_out_of_view_classifier->trainingReport()}};
+  }
   writeObjectModel(o.out, model);
-  if (!o.common.quiet) printConfusion(confusion);
-  printFigures({{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
-                {"round_classes", model.round_classes}, {"accuracy", confusion.accuracy()}, {"classifier", model.classifier->trainingReport()}},
-               o.json);
+  if (!o.common.quiet) printConfusion(whole.confusion);
+  printFigures(figures, o.json);
   return kSuccess;
 }
 
@@ -172,6 +193,11 @@ void addTrainCommand(CLI::App& app, Run& run) {
   sub->add_option("-o,--out", o->out, "Model file to write")->required();
   sub->add_option("--classifier", o->classifier, "svm, knn or naive_bayes")->capture_default_str();
   sub->add_option("--views", o->sampling.views, "Partial views per mesh and noise level")->capture_default_str();
+  sub->add_option("--cut-views", o->cut_views,
+                  "Views per mesh and noise level cut off at the top, for a second classifier of the objects whose top no sensor saw (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--min-kept-share", o->min_kept_share, "Least share of the height, from the foot, that a cut-off view keeps")
+      ->capture_default_str()->check(CLI::Range(0.1, 1.0));
   sub->add_option("--step", o->sampling.step, "Metres between sampled points")->capture_default_str();
   sub->add_option("--noise", o->sampling.noise, "Gaussian noise sigmas in metres, one sample set each")->capture_default_str();
   o->units.addOptions(*sub, "the meshes");
@@ -190,12 +216,16 @@ void addClassifyCommand(CLI::App& app, Run& run) {
   sub->add_option("MODEL", o->model, "Model file from train")->required();
   sub->add_option("CLOUD", o->cloud, "The object's points")->required();
   sub->add_flag("--json", o->json, "Print {class, probability, ranking} on stdout");
+  sub->add_flag("--top-out-of-view", o->top_out_of_view,
+                "The object's top was not seen: classify it with the model's classifier for views cut off at the top, where it has one");
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     const ObjectModel model = readObjectModel(o->model);
     const CloudData data = readCloud(o->cloud);
     if (data.size() < 10) throw InputError(o->cloud, "fewer than 10 points: nothing to classify");
-    const Ranking r = classifyPoints(model, data.cloud);
+    ObjectSighting sighting;
+    sighting.top_out_of_view = o->top_out_of_view;
+    const Ranking r = classifyPoints(model, data.cloud, sighting);
     nlohmann::json ranking = nlohmann::json::array();
     for (const auto& [cls, p] : r.classes) ranking.push_back({cls, p});
     if (o->json) {

@@ -6,7 +6,8 @@
 //
 // Training: `make-meshes` shapes (per-class meshes per class), sampled as `train` samples them.
 // Test: for each real mesh, `views` partial views from random viewpoints above the horizon with
-// 1 mm range noise. Also: cross-validated accuracy (folds over meshes) when the real meshes are
+// 1 mm range noise, whole and cut off at the top (the latter also against an SVM trained on views
+// cut off alike). Also: cross-validated accuracy (folds over meshes) when the real meshes are
 // added to training; and the OSD scenes' objects classified by the shipped model (--osd-only: that
 // part alone). --known-objects: each real mesh as a known object, tested against new views of
 // itself and of the others (the Mahalanobis test of classification/known_object.h).
@@ -51,9 +52,11 @@ void printConfusion(const char* label, const Confusion& c) {
   }
 }
 
-// Partial views of each real mesh, labelled with their folder's class.
+// Partial views of each real mesh, labelled with their folder's class; below a `min_kept_share`
+// of 1 each view's upper edge cuts the object off, keeping a share of its height drawn from
+// [min_kept_share, 1].
 LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std::string>& classes, int views,
-                      const FeatureParams& features, std::vector<Cloud>* clouds) {
+                      const FeatureParams& features, std::vector<Cloud>* clouds, double min_kept_share = 1) {
   LabelledSet set;
   set.classes = classes;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
@@ -62,6 +65,7 @@ LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std
     ViewParams view;
     view.noise = 0.001;
     for (int v = 0; v < views; ++v) {
+      if (min_kept_share < 1) view.kept_share = min_kept_share + (1 - min_kept_share) * random.uniform();
       const Cloud cloud = partialView(mesh, view, random);
       set.features.push_back(objectFeatures(cloud, features));
       set.labels.push_back(int(std::find(classes.begin(), classes.end(), meshes[m].cls) - classes.begin()));
@@ -243,6 +247,16 @@ int main(int argc, char** argv) {
     printConfusion("real meshes, partial views", confusionOf(*c, real));
     if (c->name() == "svm") svm = std::move(c);
   }
+  // Objects whose top no sensor saw: the real meshes' views cut off at the top, classified by the
+  // SVM above and by one trained on the procedural meshes' views cut off alike (as `train`'s
+  // second classifier).
+  const double min_kept_share = 0.4;
+  const LabelledSet real_cut = realViews(real_meshes, procedural.classes, views, features, nullptr, min_kept_share);
+  std::unique_ptr<Classifier> cut_svm = makeSvmClassifier();
+  cut_svm->train(trainingSet(findTrainingMeshes({root}), cutOffViews(sampling, sampling.views, min_kept_share), features, threads));
+  std::printf("views cut off at the top (40-100%% of the height kept):\n");
+  printConfusion("svm of whole views", confusionOf(*svm, real_cut));
+  printConfusion("svm of views cut off alike", confusionOf(*cut_svm, real_cut));
   // The real meshes' own samples added to training: cross-validated over meshes.
   LabelledSet both = trainingSet(findTrainingMeshes({root, KITCHENMAP_SHARED_DATA "/meshes"}), sampling, features, threads);
   SvmParams chosen;

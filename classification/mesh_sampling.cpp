@@ -1,5 +1,6 @@
 #include "classification/mesh_sampling.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -42,7 +43,8 @@ Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& p, Random& ra
   const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(), down = forward.cross(right);
   const int half = int(std::ceil(radius / p.step));
   const sim::Raycaster caster(mesh);
-  Cloud out;
+  Cloud hits;
+  std::vector<int> row;  // of each hit
   for (int j = -half; j <= half; ++j)
     for (int i = -half; i <= half; ++i) {
       const Eigen::Vector3d direction = (forward * p.distance + right * (i * p.step) + down * (j * p.step)).normalized();
@@ -51,8 +53,16 @@ Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& p, Random& ra
       const double range = hit->range + p.noise * random.gaussian();
       Point q;
       q.getVector3fMap() = (eye + range * direction).cast<float>();
-      out.push_back(q);
+      hits.push_back(q);
+      row.push_back(j);
     }
+  if (hits.empty() || p.kept_share >= 1) return hits;
+  // Rows count downwards: the upper edge keeps the lowest `kept_share` of the rows the object fills.
+  const auto [top, bottom] = std::minmax_element(row.begin(), row.end());
+  const double edge = *bottom - p.kept_share * (*bottom - *top);
+  Cloud out;
+  for (std::size_t k = 0; k < hits.size(); ++k)
+    if (row[k] >= edge) out.push_back(hits[k]);
   return out;
 }
 

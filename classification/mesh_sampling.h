@@ -22,10 +22,14 @@ struct ViewParams {
   double min_elevation_deg = 10, max_elevation_deg = 70;  // above the horizon
   double step = 0.004;              // metres between neighbouring rays at the object
   double noise = 0.0;               // metres: range noise sigma
+  // The share of the object's height in the image, from its foot, that lies inside the sensor's
+  // field of view: below 1 the view's upper edge cuts the object off, as a camera pitched down
+  // cuts off the tops of tall objects on a counter.
+  double kept_share = 1.0;
 };
 
 // What a sensor at a random azimuth and elevation sees of the mesh (first hits), in the mesh's
-// frame, with range noise; normals unset.
+// frame, with range noise, up to the view's upper edge; normals unset.
 Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& params, Random& random);
 
 }  // namespace kitchenmap

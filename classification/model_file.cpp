@@ -22,8 +22,9 @@ std::vector<std::string> roundClassesFromJson(const nlohmann::json& j, const std
 }  // namespace
 
 void writeObjectModel(const std::string& path, const ObjectModel& model) {
-  const nlohmann::json j = {{"format", kFormat}, {"features", toJson(model.features)}, {"classifier", model.classifier->toJson()},
-                            {"round_classes", model.round_classes}, {"training", model.training}};
+  nlohmann::json j = {{"format", kFormat}, {"features", toJson(model.features)}, {"classifier", model.classifier->toJson()},
+                      {"round_classes", model.round_classes}, {"training", model.training}};
+  if (model.top_out_of_view_classifier) j["top_out_of_view_classifier"] = model.top_out_of_view_classifier->toJson();
   writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
 }
 
@@ -34,14 +35,21 @@ ObjectModel readObjectModel(const std::string& path) {
   ObjectModel m;
   m.features = featureParamsFromJson(j["features"], path);
   m.classifier = readClassifier(j["classifier"], path);
+  if (j.contains("top_out_of_view_classifier")) {
+    m.top_out_of_view_classifier = readClassifier(j["top_out_of_view_classifier"], path);
+    if (m.top_out_of_view_classifier->classes() != m.classifier->classes())
+      throw InputError(path, "top_out_of_view_classifier has other classes than classifier");
+  }
   m.round_classes = roundClassesFromJson(j, path);
   m.training = j.value("training", nlohmann::json::object());
   return m;
 }
 
-Ranking classifyPoints(const ObjectModel& model, const Cloud& points, std::optional<double> support_z) {
-  const std::vector<double> p = model.classifier->probabilities(objectFeatures(points, model.features, support_z));
-  const std::vector<std::string>& classes = model.classifier->classes();
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points, const ObjectSighting& sighting) {
+  const Classifier& classifier =
+      sighting.top_out_of_view && model.top_out_of_view_classifier ? *model.top_out_of_view_classifier : *model.classifier;
+  const std::vector<double> p = classifier.probabilities(objectFeatures(points, model.features, sighting.support_z));
+  const std::vector<std::string>& classes = classifier.classes();
   Ranking r;
   for (std::size_t k = 0; k < p.size(); ++k) r.classes.push_back({classes[k], p[k]});
   std::stable_sort(r.classes.begin(), r.classes.end(), [](const auto& a, const auto& b) { return a.second > b.second; });

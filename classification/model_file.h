@@ -17,6 +17,10 @@ namespace kitchenmap {
 struct ObjectModel {
   FeatureParams features;
   std::unique_ptr<Classifier> classifier;
+  // For objects whose top no sensor saw (ObjectSighting): trained on views cut off at the top,
+  // as a camera pitched down cuts off a bottle on a counter, whose lower part alone looks like a
+  // can. Null in models trained without such views: the classifier above takes every object.
+  std::unique_ptr<Classifier> top_out_of_view_classifier;
   // Classes whose training meshes are mostly round (training.h): their objects' axes are found
   // from the side seen. Empty in models written before they were recorded.
   std::vector<std::string> round_classes;
@@ -33,7 +37,13 @@ void writeObjectModel(const std::string& path, const ObjectModel& model);
 // InputError naming the file when it is missing, not a model, or of another format version.
 ObjectModel readObjectModel(const std::string& path);
 
-// The classes for an object's points, most probable first; `support_z` as objectFeatures takes it.
-Ranking classifyPoints(const ObjectModel& model, const Cloud& points, std::optional<double> support_z = std::nullopt);
+// What is known of how an object was seen, beyond its points.
+struct ObjectSighting {
+  std::optional<double> support_z;  // as objectFeatures takes it
+  bool top_out_of_view = false;     // no sensor saw the space above its highest points
+};
+
+// The classes for an object's points, most probable first.
+Ranking classifyPoints(const ObjectModel& model, const Cloud& points, const ObjectSighting& sighting = {});
 
 }  // namespace kitchenmap

@@ -20,16 +20,31 @@ std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SamplePara
   std::vector<Cloud> out;
   Random random(p.seed, item);
   for (double noise : p.noise) {
-    out.push_back(sampleSurface(mesh, p.step, noise, random));
+    if (p.whole_surface) out.push_back(sampleSurface(mesh, p.step, noise, random));
     ViewParams view = p.view;
     view.step = p.step;
     view.noise = noise;
-    for (int v = 0; v < p.views; ++v) out.push_back(partialView(mesh, view, random));
+    for (int v = 0; v < p.views; ++v) {
+      // Drawn only where it varies, so that whole views keep the random sequence they had.
+      view.kept_share = p.min_kept_share < p.max_kept_share
+                            ? p.min_kept_share + (p.max_kept_share - p.min_kept_share) * random.uniform()
+                            : p.max_kept_share;
+      out.push_back(partialView(mesh, view, random));
+    }
   }
   return out;
 }
 
 }  // namespace
+
+SampleParams cutOffViews(const SampleParams& sampling, int views, double min_kept_share) {
+  SampleParams cut = sampling;
+  cut.views = views;
+  cut.whole_surface = false;
+  cut.min_kept_share = min_kept_share;
+  cut.max_kept_share = 1.0;
+  return cut;
+}
 
 std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs) {
   std::vector<MeshFile> out;

@@ -25,12 +25,22 @@ std::vector<MeshFile> findTrainingMeshes(const std::vector<std::string>& dirs);
 
 struct SampleParams {
   std::vector<double> noise = {0.0, 0.001, 0.003};  // metres: Gaussian noise sigmas, one sample set each
-  int views = 3;                   // partial views per mesh and noise level (plus one whole-surface sample)
+  int views = 3;                   // partial views per mesh and noise level
+  bool whole_surface = true;       // plus one sample of the whole surface per noise level
+  // The share of the object's height, from its foot, that each partial view keeps, drawn
+  // uniformly from [min, max] (ViewParams::kept_share); below 1 the view's upper edge cuts the
+  // object off.
+  double min_kept_share = 1.0, max_kept_share = 1.0;
   double step = 0.004;             // metres between points
   ViewParams view;                 // distance and elevations of the partial views
   sim::MeshNormalisation normalisation;
   std::uint64_t seed = 1;
 };
+
+// The samples of views cut off at the top, for ObjectModel::top_out_of_view_classifier: `views`
+// per mesh and noise level, each keeping a share of the height in [min_kept_share, 1], no whole
+// surfaces.
+SampleParams cutOffViews(const SampleParams& sampling, int views, double min_kept_share);
 
 // The samples of the meshes with their features, class labels in the order of first appearance
 // (sorted class names). Parallel over meshes; deterministic for the seed.

@@ -4,8 +4,9 @@
 # ../shared/data/meshes/, every sample cleaned as real scans are (statistical outlier removal,
 # RMLS resampling at 4 mm) before its features. Range noise up to 10 mm: the objects of a map come
 # out of models fused from camera scans with centimetres of range noise at 1.5-2 m, and a model
-# that saw at most 3 mm took most of them for plates (docs/benchmarks.md, issue 8). About five
-# minutes on two cores; deterministic.
+# that saw at most 3 mm took most of them for plates (docs/benchmarks.md, issue 8). A second
+# classifier, for the objects whose top no sensor saw, learns from views cut off at the top
+# (train's --cut-views). About six minutes on two cores; deterministic.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 meshes="$(mktemp -d)"

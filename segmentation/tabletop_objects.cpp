@@ -150,6 +150,28 @@ bool footOutOfView(const LineOfSight& sight, const StandingSpace& space, const s
   return 2 * out_of_view > tried;
 }
 
+// Whether the space above an object lay outside the sensors' fields of view: of the points
+// `top_probe_height` above its highest points, most were out of view. Where a sensor saw beyond
+// them the object ends where it was seen.
+bool topOutOfView(const LineOfSight& sight, const Cloud& cloud, const ObjectCandidate& object, const SupportSurface& surface,
+                  const ObjectParams& params) {
+  const Eigen::Vector3d up = surface.plane.head<3>();
+  const auto pointOf = [&](std::uint32_t i) { return Eigen::Vector3d(cloud[i].getVector3fMap().cast<double>()); };
+  double highest = -1e300;
+  for (std::uint32_t i : object.points) highest = std::max(highest, heightAbove(surface, pointOf(i)));
+  std::vector<std::uint32_t> top;
+  for (std::uint32_t i : object.points)
+    if (heightAbove(surface, pointOf(i)) >= highest - params.cluster_distance) top.push_back(i);
+  const std::size_t stride = std::max<std::size_t>(1, top.size() / 16);
+  std::size_t tried = 0, out_of_view = 0;
+  for (std::size_t j = 0; j < top.size(); j += stride, ++tried) {
+    const Eigen::Vector3d p = pointOf(top[j]);
+    const Eigen::Vector3d above = p + (highest + params.top_probe_height - heightAbove(surface, p)) * up;
+    out_of_view += sight.sightOf(above) == LineOfSight::Sight::OutOfView;
+  }
+  return 2 * out_of_view > tried;
+}
+
 }  // namespace
 
 ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, std::size_t surface) {
@@ -170,12 +192,15 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
                                            const ObjectParams& params, int threads, const std::vector<char>& taken,
                                            const std::vector<std::uint64_t>& views, const std::vector<Viewpoint>& viewpoints) {
   std::vector<ObjectCandidate> objects;
-  std::unique_ptr<LineOfSight> sight;  // built for the first cluster that needs it
+  std::unique_ptr<LineOfSight> sight;  // built when first asked; null where the sensors are unknown
+  const auto sensors = [&]() -> const LineOfSight* {
+    if (viewpoints.empty() || views.size() != cloud.size()) return nullptr;
+    if (!sight) sight = std::make_unique<LineOfSight>(cloud, views, viewpoints, params.cluster_distance);
+    return sight.get();
+  };
   const auto footIsOutOfView = [&](const StandingSpace& space, const std::vector<std::uint32_t>& cluster, std::size_t s,
                                     double lowest, double min_height) {
-    if (viewpoints.empty() || views.size() != cloud.size()) return false;
-    if (!sight) sight = std::make_unique<LineOfSight>(cloud, views, viewpoints, params.cluster_distance);
-    return footOutOfView(*sight, space, cluster, surfaces[s], lowest, min_height, params);
+    return sensors() && footOutOfView(*sensors(), space, cluster, surfaces[s], lowest, min_height, params);
   };
   for (std::size_t s = 0; s < surfaces.size(); ++s) {
     // Where the surface ends and what stands on it begins: its noise, within [lowest_min_height,
@@ -210,6 +235,7 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
       const ObjectExtent extent = objectExtent(cloud, o.points, surfaces[s].plane, params.extent);
       o.centroid = extent.centre;
       o.bbox = extent.bbox;
+      o.top_out_of_view = sensors() && topOutOfView(*sensors(), cloud, o, surfaces[s], params);
     }
     objects.insert(objects.end(), on_surface.begin(), on_surface.end());
   }

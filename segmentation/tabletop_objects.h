@@ -45,6 +45,10 @@ struct ObjectParams {
   // leaves the surface's own unevenness (scans fused a few millimetres apart), not only noise.
   double flat_smoothing_radius = 0.02;
   double smoothed_flat_min_height = 0.01;
+  // Metres above an object's highest points where the sensors' sight is asked whether its top
+  // was in view (ObjectCandidate::top_out_of_view): a few of line_of_sight.h's 0.5 degree bins at
+  // a few metres, so that the bins next to the field of view's edge do not answer.
+  double top_probe_height = 0.05;
   ConcaveSplitParams split;        // touching objects: a cluster is cut where its surface folds inward
   ExtentParams extent;             // each object's centre and box from the part seen
 };
@@ -56,6 +60,11 @@ struct ObjectCandidate {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::AlignedBox3d bbox;
   std::size_t surface = 0;            // index into the surfaces searched
+  // No sensor saw the space just above its highest points (core/line_of_sight.h): the object may
+  // be taller than seen, as a bottle on a counter whose top lay above a camera's field of view.
+  // A sensor that saw nothing in a direction tells nothing of it, so where nothing stood behind
+  // the object within the sensors' range its top counts as out of view as well.
+  bool top_out_of_view = false;
 };
 
 // The object of these cloud points on surface number `surface`, its centroid and bbox theirs.
@@ -64,7 +73,8 @@ ObjectCandidate objectOf(const Cloud& cloud, std::vector<std::uint32_t> points, 
 // `taken` (empty, or one flag per point): points that are known to be something else (a wall
 // behind a counter), which no object holds. `views` (one scan bitmask per point, CloudData) and
 // `viewpoints`, where known: a cluster that does not reach down to the surface then also stands
-// on it when the space below it lay outside the sensors' fields of view (core/line_of_sight.h).
+// on it when the space below it lay outside the sensors' fields of view (core/line_of_sight.h),
+// and each object tells whether its top was in view.
 std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector<SupportSurface>& surfaces,
                                            const ObjectParams& params, int threads = 0, const std::vector<char>& taken = {},
                                            const std::vector<std::uint64_t>& views = {},

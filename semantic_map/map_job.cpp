@@ -114,9 +114,10 @@ void classifyObjects(MapResult& r, const MapParams& params) {
   for (ObjectCandidate& o : r.environment.objects) {
     // The object's height from the surface under it, where up is the model's z.
     const Eigen::Vector4d& plane = r.environment.tables[o.surface].plane;  // n.p + d = 0
-    std::optional<double> support_z;
-    if (std::abs(plane.z()) > 0.9) support_z = -(plane.x() * o.centroid.x() + plane.y() * o.centroid.y() + plane[3]) / plane.z();
-    r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o), support_z));
+    ObjectSighting sighting;
+    if (std::abs(plane.z()) > 0.9) sighting.support_z = -(plane.x() * o.centroid.x() + plane.y() * o.centroid.y() + plane[3]) / plane.z();
+    sighting.top_out_of_view = o.top_out_of_view;
+    r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o), sighting));
     if (std::find(round.begin(), round.end(), r.object_classes.back().best()) != round.end()) placeRoundObject(r, params, o);
   }
 }
@@ -211,6 +212,14 @@ std::string reportOf(const MapResult& r) {
      << "- " << obstacles << " obstacles standing on the ground\n"
      << "- " << map["objects"].size() << " objects on tables:";
   for (const auto& o : map["objects"]) md << ' ' << o.value("class", "unknown");
+  std::vector<std::string> cut_off;
+  for (std::size_t k = 0; k < r.environment.objects.size(); ++k)
+    if (r.environment.objects[k].top_out_of_view) cut_off.push_back(map["objects"].at(k).value("id", ""));
+  if (!cut_off.empty()) {
+    md << "\n- objects whose top no sensor saw (their height is a lower bound; classified by the model's classifier for "
+          "views cut off at the top, where it has one):";
+    for (const std::string& id : cut_off) md << ' ' << id;
+  }
   md << "\n\n## Scans\n\n| scan | state | status | fitness | rmse (mm) |\n|---|---|---|---|---|\n";
   for (const auto& s : map["scans"])
     md << "| " << s["file"].get<std::string>() << " | " << s["state"].get<std::string>() << " | " << s["status"].get<std::string>()

@@ -218,11 +218,12 @@ TEST(Cli, MakeMeshesTrainAndClassify) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out)["meshes"], 12);
   EXPECT_TRUE(std::filesystem::exists(d.file("meshes/mug/mug_001.ply")));
-  o = run("train --quiet --json --views 1 --noise 0.001 --pairs 2000 --folds 2 " + d.file("meshes") + " -o " + d.file("model.json"));
+  o = run("train --quiet --json --views 1 --cut-views 1 --noise 0.001 --pairs 2000 --folds 2 " + d.file("meshes") + " -o " + d.file("model.json"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto trained = nlohmann::json::parse(o.out);
   EXPECT_EQ(trained["classes"].size(), 6u);
   EXPECT_EQ(trained["samples"], 12 * 2);
+  EXPECT_EQ(trained["top_out_of_view"]["samples"], 12);  // one cut-off view per mesh, no whole surface
   // Any object's points classify into one of the classes, with a full ranking: the bunny's.
   o = run("classify --json " + d.file("model.json") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
   ASSERT_EQ(o.exit_code, 0) << o.err;
@@ -232,6 +233,9 @@ TEST(Cli, MakeMeshesTrainAndClassify) {
   double sum = 0;
   for (const auto& r : c["ranking"]) sum += r[1].get<double>();
   EXPECT_NEAR(sum, 1.0, 1e-6);
+  o = run("classify --json --top-out-of-view " + d.file("model.json") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["ranking"].size(), 6u);
   // Bad input: one line, exit 2.
   o = run("classify " + d.file("missing.json") + " " + test::sharedData("pcl-oracles/bun0.pcd"));
   EXPECT_EQ(o.exit_code, 2);

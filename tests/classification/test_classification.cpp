@@ -1,5 +1,6 @@
 // Object classification: the pair features against PCL's, invariance of the object features,
 // object meshes, the scaling of histogram features, and a small training run end to end.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -254,6 +255,70 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   text.replace(text.find("\"round_classes\":["), 17, "\"round_classes\":7,\"unused\":[");
   test::writeText(dir.file("bad.json"), text);
   EXPECT_THROW(readObjectModel(dir.file("bad.json")), InputError);
+}
+
+// A view whose upper edge cuts a tall can off keeps its lower part.
+TEST(MeshSampling, AViewCutOffAtTheTopKeepsTheLowerPart) {
+  Random random(4, 0);
+  const sim::TriangleMesh can = sim::makeCylinder(0.03, 0.20);
+  ViewParams cut;
+  cut.kept_share = 0.5;
+  const Cloud whole = partialView(can, ViewParams{}, random), lower = partialView(can, cut, random);
+  const auto highest = [](const Cloud& c) {
+    return std::max_element(c.begin(), c.end(), [](const Point& a, const Point& b) { return a.z < b.z; })->z;
+  };
+  EXPECT_GT(highest(whole), 0.195);
+  EXPECT_LT(highest(lower), 0.15);
+  EXPECT_GT(highest(lower), 0.05);
+}
+
+// The lower half of a bottle looks like a can. A model with a classifier trained on views cut
+// off at the top gives it to the objects whose top no sensor saw, and that one tells the bottles.
+TEST(Training, ACutOffBottleIsTakenForABottleWhereItsTopWasOutOfView) {
+  test::ScratchDir dir;
+  for (const char* cls : {"can", "bottle"})
+    for (int k = 0; k < 5; ++k) {
+      Random random(11, std::uint64_t(k) + (cls[0] == 'c' ? 100 : 0));
+      ensureDirectory(dir.file(cls));
+      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), sim::makeKitchenware(cls, random));
+    }
+  SampleParams sampling;
+  sampling.noise = {0.001};
+  sampling.views = 3;
+  FeatureParams features;
+  features.pairs = 3000;
+  const std::vector<MeshFile> meshes = findTrainingMeshes({dir.path()});
+  SvmParams svm;
+  svm.c_grid = {16};
+  svm.gamma_grid = {0.03};
+  ObjectModel model;
+  model.features = features;
+  model.classifier = makeSvmClassifier(svm);
+  model.classifier->train(trainingSet(meshes, sampling, features, 2));
+  const LabelledSet cut = trainingSet(meshes, cutOffViews(sampling, 4, 0.4), features, 2);
+  ASSERT_EQ(cut.features.size(), 10u * 4u);  // no whole surfaces
+  model.top_out_of_view_classifier = makeSvmClassifier(svm);
+  model.top_out_of_view_classifier->train(cut);
+  writeObjectModel(dir.file("model.json"), model);
+  const ObjectModel loaded = readObjectModel(dir.file("model.json"));
+  ASSERT_TRUE(loaded.top_out_of_view_classifier);
+  ObjectSighting top_out_of_view;
+  top_out_of_view.top_out_of_view = true;
+  int bottles_whole = 0, bottles_cut = 0;
+  ViewParams half;
+  half.kept_share = 0.5;
+  for (int k = 0; k < 8; ++k) {  // unseen bottles
+    Random random(77, std::uint64_t(k));
+    const Cloud lower = partialView(sim::makeKitchenware("bottle", random), half, random);
+    bottles_whole += classifyPoints(loaded, lower).best() == "bottle";
+    bottles_cut += classifyPoints(loaded, lower, top_out_of_view).best() == "bottle";
+  }
+  EXPECT_GE(bottles_cut, 6);
+  EXPECT_GT(bottles_cut, bottles_whole + 2);
+  nlohmann::json other = nlohmann::json::parse(test::readText(dir.file("model.json")));
+  other["top_out_of_view_classifier"]["classes"] = {"bottle", "plate"};
+  test::writeText(dir.file("other_classes.json"), other.dump());
+  EXPECT_THROW(readObjectModel(dir.file("other_classes.json")), InputError);
 }
 
 // Round as the object stage takes it (core/round_outline.h): the sides lie round one upright

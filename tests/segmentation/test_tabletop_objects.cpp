@@ -34,7 +34,9 @@ struct ViewOptions {
   double normal_radius = 0.01;  // metres
   int ray_stride = 1;           // every this many rays across and down
   int lowest_row = 250;         // rays further down than this many steps from the middle are out of view
+  int highest_row = -250;       // and rays further up than this
   bool sensor_known = false;    // the object stage is told where the sensor was (line_of_sight.h)
+  bool back_wall = false;       // a wall stands 0.5 m behind the table
 };
 
 // A 60 x 60 cm table top at 0.75 m under the given objects, seen as `options` say, and the
@@ -43,6 +45,7 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
                       const ViewOptions& options = {}) {
   sim::TriangleMesh scene;
   scene.append(sim::makeBox({0.6, 0.6, 0.02}), Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.74)), 0);
+  if (options.back_wall) scene.append(sim::makeBox({3.0, 0.1, 3.0}), Eigen::Isometry3d(Eigen::Translation3d(0, 0.85, 1.5)), -1);
   for (std::size_t k = 0; k < objects.size(); ++k)
     scene.append(objects[k].first, Eigen::Isometry3d(Eigen::Translation3d(objects[k].second)), int(k) + 1);
   const Eigen::Vector3d eye = options.eye, target(0, 0, 0.8);
@@ -51,7 +54,7 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   const double angle = 0.0012;  // radians between rays
   const sim::Raycaster caster(scene);
   TableView view;
-  for (int j = -250; j <= options.lowest_row; j += options.ray_stride)
+  for (int j = options.highest_row; j <= options.lowest_row; j += options.ray_stride)
     for (int i = -350; i <= 350; i += options.ray_stride) {
       const Eigen::Vector3d ray = (forward + right * (i * angle) + down * (j * angle)).normalized();
       const auto hit = caster.cast(eye, ray, 3.0);
@@ -279,6 +282,31 @@ TEST(TabletopObjects, ABottleWhoseFootIsOutOfViewStandsABoardSeenThroughBelowFlo
   seen.lowest_row = 250;
   const TableView board = viewOfTable({{sim::makeBox({0.20, 0.06, 0.01}), {0.1, -0.05, 0.89}}}, random, seen);
   EXPECT_TRUE(board.objects.empty());
+}
+
+// A bottle whose top lies above the sensor's field of view may be taller than seen; one seen
+// whole, with the wall behind it seen above it, or seen by a sensor not known, is not marked.
+TEST(TabletopObjects, ABottleWhoseTopIsOutOfViewIsMarkedSo) {
+  Random random(21, 0);
+  ViewOptions whole;
+  whole.sensor_known = true;
+  whole.back_wall = true;
+  const Eigen::Vector3d target(0, 0, 0.8), bottle_middle(0.1, -0.05, 0.75 + 0.14);
+  const double above_middle = std::acos((target - whole.eye).normalized().dot((bottle_middle - whole.eye).normalized()));
+  ViewOptions cut = whole;
+  cut.highest_row = -int(above_middle / 0.0012);
+  const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> bottle = {{sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}};
+  for (const auto& [options, out_of_view] : {std::pair{whole, false}, std::pair{cut, true}}) {
+    const TableView view = viewOfTable(bottle, random, options);
+    ASSERT_EQ(view.objects.size(), 1u);
+    EXPECT_EQ(view.objects[0].top_out_of_view, out_of_view);
+    if (out_of_view) EXPECT_LT(view.objects[0].bbox.max().z(), 0.75 + 0.24);  // its top was cut off
+    else EXPECT_GT(view.objects[0].bbox.max().z(), 0.75 + 0.26);
+  }
+  cut.sensor_known = false;
+  const TableView unknown = viewOfTable(bottle, random, cut);
+  ASSERT_EQ(unknown.objects.size(), 1u);
+  EXPECT_FALSE(unknown.objects[0].top_out_of_view);
 }
 
 }  // namespace
