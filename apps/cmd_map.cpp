@@ -36,23 +36,11 @@ void addMapCommand(CLI::App& app, Run& run) {
   sub->add_option("-o,--out", o->out, "Output directory (replaced as a whole when the run succeeds)")->required();
   sub->add_option("--model", o->map.object_model, "Object classifier model file (from train)")->capture_default_str();
   sub->add_flag("--no-classify", o->no_classify, "Leave the objects' class unknown");
-  sub->add_option("--prior-sigma", o->map.merge.prior_sigma,
-                  "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "
-                  "(fewer than 3 registrations between known poses)")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_flag("--trust-poses", o->map.merge.trust_poses, "When every scan has a sensor pose, use those poses without registering");
-  sub->add_option("--model-voxel", o->map.merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
   sub->add_option("--obstacle-resolution", o->map.obstacle_resolution, "OctoMap leaf size in metres")->capture_default_str();
   sub->add_option("--model-resample-step", o->map.model_resample_step, "RMLS resampling of the fused models at this step before environment modelling (m; 0: off)")->capture_default_str();
   sub->add_option("--object-resample-step", o->map.object_resample_step, "RMLS resampling of each object's points before meshing (m; 0: off)")->capture_default_str();
-  sub->add_option("--neighbours", o->map.merge.neighbours, "Scans before each one that it is registered against")->capture_default_str()->group("Registration");
-  sub->add_option("--loop-closures", o->map.merge.loop_closures, "Earlier scans beyond those it is also registered against")->capture_default_str()->group("Registration");
-  sub->add_option("--max-seen-through", o->map.merge.max_seen_through,
-                  "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed neighbour's sensor saw beyond them")
-      ->capture_default_str()->check(CLI::NonNegativeNumber)->group("Registration");
-  sub->add_option("--model-normal-radius", o->map.merge.model_normal_radius, "Neighbourhood of the fused model's normals (m)")->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
-  addRegistrationOptions(*sub, o->map.merge.registration);
-  addEdgeRefinementOptions(*sub, o->map.merge.edge_refinement);
+  addMergeOptions(*sub, o->map.merge);
   addEnvironmentOptions(*sub, o->map.environment);
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o, sub] {

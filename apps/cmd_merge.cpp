@@ -25,20 +25,8 @@ void addMergeCommand(CLI::App& app, Run& run) {
   CLI::App* sub = app.add_subcommand("merge", "Registers all scans of a session into one model (OUT/model.pcd, OUT/poses.json); exit 3 when a scan could not be registered");
   sub->add_option("SESSION", o->session, "Session directory (session.json, or a folder of .pcd/.ply files)")->required();
   sub->add_option("-o,--out", o->out, "Output directory")->required();
-  sub->add_option("--neighbours", o->merge.neighbours, "Earlier scans each scan is registered against")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--loop-closures", o->merge.loop_closures, "Earlier, non-neighbouring scans each scan is also registered against when they overlap")->capture_default_str();
-  sub->add_option("--max-seen-through", o->merge.max_seen_through,
-                  "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed neighbour's sensor saw beyond them")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  sub->add_option("--model-voxel", o->merge.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
-  sub->add_option("--model-normal-radius", o->merge.model_normal_radius, "Neighbourhood radius of the fused model's normals in metres")->capture_default_str();
-  sub->add_option("--prior-sigma", o->merge.prior_sigma,
-                  "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "
-                  "(fewer than 3 registrations between known poses)")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_flag("--trust-poses", o->merge.trust_poses, "When every scan has a sensor pose, fuse the scans at those poses without registering them");
   sub->add_flag("--json", o->json, "Print one JSON object on stdout");
-  addRegistrationOptions(*sub, o->merge.registration);
-  addEdgeRefinementOptions(*sub, o->merge.edge_refinement);
+  addMergeOptions(*sub, o->merge);
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     o->merge.registration.seed = o->common.seed;

@@ -59,6 +59,9 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
   sub.add_flag("!--keep-outliers", p.remove_outliers, "Skip the statistical outlier removal of step 1")->group(g);
 }
 
+namespace {
+
+// The second pass over the pose graph's edges.
 void addEdgeRefinementOptions(CLI::App& sub, EdgeRefinementParams& p) {
   const std::string g = "Registration";
   sub.add_option("--fine-points", p.model_points,
@@ -67,6 +70,30 @@ void addEdgeRefinementOptions(CLI::App& sub, EdgeRefinementParams& p) {
       ->capture_default_str()->group(g);
   sub.add_option("--fine-data-points", p.data_points, "Edge refinement: source points driving each repeated registration")
       ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+}
+
+}  // namespace
+
+void addMergeOptions(CLI::App& sub, MergeParams& p) {
+  const std::string g = "Registration";
+  sub.add_option("--neighbours", p.neighbours, "Earlier scans each scan is registered against")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+  sub.add_option("--loop-closures", p.loop_closures, "Earlier, non-neighbouring scans each scan is also registered against when they overlap")
+      ->capture_default_str()->group(g);
+  sub.add_option("--max-seen-through", p.max_seen_through,
+                 "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed "
+                 "neighbour's sensor saw beyond them")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--prior-sigma", p.prior_sigma,
+                 "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "
+                 "(fewer than 3 registrations between known poses)")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
+  sub.add_flag("--trust-poses", p.trust_poses, "When every scan has a sensor pose, fuse the scans at those poses without registering them");
+  sub.add_option("--model-voxel", p.model_voxel, "Voxel of the fused model in metres")->capture_default_str();
+  sub.add_option("--model-normal-radius", p.model_normal_radius, "Neighbourhood radius of the fused model's normals in metres")
+      ->capture_default_str();
+  addRegistrationOptions(sub, p.registration);
+  addEdgeRefinementOptions(sub, p.edge_refinement);
 }
 
 }  // namespace kitchenmap::app

@@ -21,8 +21,8 @@ def options(command, required):
             name, rest = m.group(1), m.group(2).strip()
             if "ENUM:" in rest:
                 rest = ""
-            else:  # the type and default (FLOAT=0.05, TEXT REQUIRED, {false}) before the meaning
-                rest = re.sub(r"^(?:[A-Z]+\S*|\{\w+\})(?:\s+REQUIRED)?\s*", "", rest)
+            else:  # the type and default (FLOAT=0.05, TEXT REQUIRED, {false}) before the meaning; a flag has none
+                rest = re.sub(r"^(?:[A-Z]+(?![a-z])\S*|\{\w+\})(?:\s+REQUIRED)?\s*", "", rest)
             meaning[name] = (group, rest)
             pending = None if rest else name
         elif pending and line.startswith("      "):
