@@ -214,19 +214,35 @@ TEST(Classifiers, TheSvmsParametersAreChosenOnGroupsItDidNotSee) {
   EXPECT_GT(confusionOf(*svm, test).accuracy(), 0.68);  // three of four groups follow x0
 }
 
-TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
-  test::ScratchDir dir;
-  for (const char* cls : {"plate", "bottle"})
-    for (int k = 0; k < 4; ++k) {
-      Random random(9, std::uint64_t(k) + (cls[0] == 'p' ? 100 : 0));
-      ensureDirectory(dir.file(cls));
-      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), sim::makeKitchenware(cls, random));
+// `per_class` procedural meshes of each class as DIR/<class>/<k>.ply, as train reads them.
+void writeMeshes(const test::ScratchDir& dir, const std::vector<std::string>& classes, int per_class, std::uint64_t seed) {
+  for (std::size_t c = 0; c < classes.size(); ++c)
+    for (int k = 0; k < per_class; ++k) {
+      Random random(seed, std::uint64_t(k) + 100 * c);
+      ensureDirectory(dir.file(classes[c]));
+      sim::writePlyMesh(dir.file(classes[c] + "/" + std::to_string(k) + ".ply"), sim::makeKitchenware(classes[c], random));
     }
+}
+
+// Quick training sets: one noise level, `views` views per mesh and its whole surface, 3000 pairs.
+SampleParams fewSamples(int views) {
   SampleParams sampling;
   sampling.noise = {0.001};
-  sampling.views = 2;
+  sampling.views = views;
+  return sampling;
+}
+
+FeatureParams fewPairs() {
   FeatureParams features;
   features.pairs = 3000;
+  return features;
+}
+
+TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
+  test::ScratchDir dir;
+  writeMeshes(dir, {"bottle", "plate"}, 4, 9);
+  const SampleParams sampling = fewSamples(2);
+  const FeatureParams features = fewPairs();
   const LabelledSet set = trainingSet(findTrainingMeshes({dir.path()}), sampling, features, 2);
   ASSERT_EQ(set.features.size(), 8u * 3u);
   SvmParams svm;
@@ -276,17 +292,9 @@ TEST(MeshSampling, AViewCutOffAtTheTopKeepsTheLowerPart) {
 // off at the top gives it to the objects whose top no sensor saw, and that one tells the bottles.
 TEST(Training, ACutOffBottleIsTakenForABottleWhereItsTopWasOutOfView) {
   test::ScratchDir dir;
-  for (const char* cls : {"can", "bottle"})
-    for (int k = 0; k < 5; ++k) {
-      Random random(11, std::uint64_t(k) + (cls[0] == 'c' ? 100 : 0));
-      ensureDirectory(dir.file(cls));
-      sim::writePlyMesh(dir.file(std::string(cls) + "/" + std::to_string(k) + ".ply"), sim::makeKitchenware(cls, random));
-    }
-  SampleParams sampling;
-  sampling.noise = {0.001};
-  sampling.views = 3;
-  FeatureParams features;
-  features.pairs = 3000;
+  writeMeshes(dir, {"bottle", "can"}, 5, 11);
+  const SampleParams sampling = fewSamples(3);
+  const FeatureParams features = fewPairs();
   const std::vector<MeshFile> meshes = findTrainingMeshes({dir.path()});
   SvmParams svm;
   svm.c_grid = {16};
