@@ -257,6 +257,8 @@ int main(int argc, char** argv) {
   std::printf("views cut off at the top (40-100%% of the height kept):\n");
   printConfusion("svm of whole views", confusionOf(*svm, real_cut));
   printConfusion("svm of views cut off alike", confusionOf(*cut_svm, real_cut));
+  // What it costs where an object seen whole is taken for cut off (nothing behind it in range).
+  printConfusion("svm of views cut off, on the whole views", confusionOf(*cut_svm, real));
   // The real meshes' own samples added to training: cross-validated over meshes.
   LabelledSet both = trainingSet(findTrainingMeshes({root, KITCHENMAP_SHARED_DATA "/meshes"}), sampling, features, threads);
   SvmParams chosen;
