@@ -21,6 +21,10 @@ void addEnvironmentOptions(CLI::App& sub, EnvironmentParams& e) {
   sub.add_option("--handle-tolerance", e.fronts.handle_tolerance, "How far a handle may miss a drawer's middle or a door's inset (m)")->capture_default_str()->group(g);
   sub.add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str()->group(g);
   sub.add_option("--max-object-height", e.objects.max_height, "Highest object point above its table (m)")->capture_default_str()->group(g);
+  sub.add_option("--top-probe-height", e.objects.top_probe_height,
+                 "Where the sensors are known: an object whose space this high above its highest points lay out of every view "
+                 "is classified as cut off at the top (m)")
+      ->capture_default_str()->check(CLI::PositiveNumber)->group(g);
   sub.add_option("--min-wall-height", e.walls.min_height, "A vertical plane that does not bound the model is a wall when it rises this far along 1 m or more (m)")->capture_default_str()->group(g);
   sub.add_option("--obstacle-cluster-distance", e.obstacles.cluster_distance, "Obstacle points closer than this cluster together (m)")->capture_default_str()->group(g);
   sub.add_option("--max-obstacle-ground-gap", e.obstacles.max_ground_gap, "Highest an obstacle's lowest seen point may be above the ground (m)")->capture_default_str()->group(g);
