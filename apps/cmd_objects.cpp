@@ -56,7 +56,7 @@ struct TrainOptions {
   bool json = false;
   SampleParams sampling;
   int cut_views = 3;             // views cut off at the top per mesh and noise level; 0: no classifier for them
-  double min_kept_share = 0.4;
+  double min_kept_share = 0.4;   // of the height, from the foot, that a cut-off view keeps at least
   FeatureParams features;
   CommonOptions common;
 };
