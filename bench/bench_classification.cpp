@@ -65,7 +65,7 @@ LabelledSet realViews(const std::vector<MeshFile>& meshes, const std::vector<std
     ViewParams view;
     view.noise = 0.001;
     for (int v = 0; v < views; ++v) {
-      if (min_kept_share < 1) view.kept_share = min_kept_share + (1 - min_kept_share) * random.uniform();
+      view.kept_share = keptShareBetween(min_kept_share, 1, random);
       const Cloud cloud = partialView(mesh, view, random);
       set.features.push_back(objectFeatures(cloud, features));
       set.labels.push_back(int(std::find(classes.begin(), classes.end(), meshes[m].cls) - classes.begin()));

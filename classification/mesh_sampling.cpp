@@ -30,6 +30,10 @@ Cloud sampleSurface(const sim::TriangleMesh& mesh, double step, double noise, Ra
   return out;
 }
 
+double keptShareBetween(double min_share, double max_share, Random& random) {
+  return min_share < max_share ? min_share + (max_share - min_share) * random.uniform() : max_share;
+}
+
 Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& p, Random& random) {
   const Eigen::AlignedBox3d box = sim::bounds(mesh);
   const Eigen::Vector3d centre = box.center();

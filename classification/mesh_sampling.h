@@ -28,6 +28,10 @@ struct ViewParams {
   double kept_share = 1.0;
 };
 
+// A kept share drawn uniformly from [min_share, max_share]; max_share without a draw where the
+// range is empty, so that whole views leave the random sequence as it was.
+double keptShareBetween(double min_share, double max_share, Random& random);
+
 // What a sensor at a random azimuth and elevation sees of the mesh (first hits), in the mesh's
 // frame, with range noise, up to the view's upper edge; normals unset.
 Cloud partialView(const sim::TriangleMesh& mesh, const ViewParams& params, Random& random);

@@ -25,10 +25,7 @@ std::vector<Cloud> samplesOfMesh(const sim::TriangleMesh& mesh, const SamplePara
     view.step = p.step;
     view.noise = noise;
     for (int v = 0; v < p.views; ++v) {
-      // Drawn only where it varies, so that whole views keep the random sequence they had.
-      view.kept_share = p.min_kept_share < p.max_kept_share
-                            ? p.min_kept_share + (p.max_kept_share - p.min_kept_share) * random.uniform()
-                            : p.max_kept_share;
+      view.kept_share = keptShareBetween(p.min_kept_share, p.max_kept_share, random);
       out.push_back(partialView(mesh, view, random));
     }
   }
