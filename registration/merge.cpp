@@ -38,13 +38,16 @@ std::optional<Eigen::Matrix4d> startFor(const Session& session, std::size_t i, s
 }
 
 // The registration of scan i onto scan j. With both sensor poses known the start is near and
-// the pose graph weighs the priors, so the slide search is off: from sensor poses it found
-// slides that were not there (docs/benchmarks.md, issue 8).
+// the pose graph weighs the priors, so the slide search and the settling are off: from sensor
+// poses the search found slides that were not there (docs/benchmarks.md, issue 8).
 RegistrationResult registerScanOnto(const Session& session, std::size_t i, std::size_t j,
                                     const std::vector<PreparedCloudPtr>& prepared, const MergeParams& params,
                                     const std::optional<Eigen::Matrix4d>& start) {
   RegistrationParams registration = params.registration;
-  if (session.scans[i].sensor_pose && session.scans[j].sensor_pose) registration.slide_search_share = 0;
+  if (session.scans[i].sensor_pose && session.scans[j].sensor_pose) {
+    registration.slide_search_share = 0;
+    registration.settle_reach_in_voxels = 0;
+  }
   return registerPrepared(*prepared[i], *prepared[j], registration, start);
 }
 

@@ -184,9 +184,11 @@ std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen:
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
                                                         const PoseGraphParams& params, PoseGraphWeights* weights,
                                                         const std::vector<bool>& held) {
+  constexpr std::size_t kMinEdges = 3;
   const std::optional<double> prior_sigma = priorSigmaFromEdges(edges, priors);
-  if (!prior_sigma) return optimisePoseGraph(initial, edges, priors, params, held);
-  const double sigma = std::max(params.min_prior_sigma, *prior_sigma);
+  // Without priors, the edges (at least kMinEdges of them) are still weighed against each other.
+  if (!prior_sigma && (!priors.empty() || edges.size() < kMinEdges)) return optimisePoseGraph(initial, edges, priors, params, held);
+  const double sigma = prior_sigma ? std::max(params.min_prior_sigma, *prior_sigma) : 0.0;
   for (PosePrior& p : priors) p.weight = 1 / (sigma * sigma);
   const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params, held);
   double chi_square = 0;

@@ -60,8 +60,10 @@ struct PoseGraphWeights {
 // chi-square per degree of freedom, and it is solved again, the edges under a Cauchy loss at their
 // 6 degrees of freedom, so that a registration that slid along the row gives way to the rest.
 // Good sensor poses are then kept along the row, and poor ones corrected where the scans can
-// tell. Without priors, or with fewer than 3 edges between poses with priors, this is
-// optimisePoseGraph. Poses marked in `held` stay as they are.
+// tell. Without priors the edges are weighed against each other alone (the same two solves), so
+// that one that slid still gives way to the rest; with fewer than 3 edges, or with priors but
+// fewer than 3 edges between poses with priors, this is optimisePoseGraph. Poses marked in
+// `held` stay as they are.
 std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen::Isometry3d>& initial,
                                                         std::vector<PoseGraphEdge> edges, std::vector<PosePrior> priors,
                                                         const PoseGraphParams& params, PoseGraphWeights* weights = nullptr,

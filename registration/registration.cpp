@@ -341,6 +341,65 @@ RegistrationResult reconsiderSlide(const PreparedCloud& source, const PreparedCl
   return shifted.status == RegistrationStatus::Ok ? shifted : found;
 }
 
+// The mean squared distance, truncated at `limit`, from each of `points` (moved by `t` into the
+// frame of `viewer`) that the viewer's sensor saw, on or in front of its surfaces, to the
+// viewer's nearest point. Points beyond its view or behind what it saw do not count: moving more
+// of a cloud into the other's view does not lower this figure by itself, as it raises the overlap.
+double inViewCost(const Cloud& points, const PreparedCloud& viewer, const Eigen::Matrix4d& t, double limit) {
+  const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
+  const Eigen::Vector3d tr = t.topRightCorner<3, 1>();
+  const float limit_sq = float(limit * limit);
+  std::vector<float> cost(points.size(), -1.f);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(points.size()); ++i) {
+    const Eigen::Vector3d p = r * points[i].getVector3fMap().cast<double>() + tr;
+    const LineOfSight::Sight sight = viewer.sight->sightOf(p);
+    if (sight == LineOfSight::Sight::OutOfView || sight == LineOfSight::Sight::Hidden) continue;
+    std::uint32_t idx;
+    float sq = limit_sq;
+    viewer.index->nearest(p.cast<float>(), 1, &idx, &sq);
+    cost[i] = std::min(sq, limit_sq);
+  }
+  // Summed in point order, so that the figure does not depend on the thread count.
+  double sum = 0;
+  std::size_t counted = 0;
+  for (float c : cost)
+    if (c >= 0) sum += c, ++counted;
+  return counted ? sum / double(counted) : double(limit_sq);
+}
+
+// ICP's matches onto a view's border and the overlap both draw a scan towards more overlap,
+// along the direction the registration fixes least (a row of fronts): a step from one view to
+// the next comes out short. So the pose settles along that direction, a voxel at a time up to
+// settle_reach each way, where the points each sensor saw of the other cloud lie nearest to it
+// (inViewCost, both ways), with a parabola through the best step and its neighbours.
+RegistrationResult settleAlongLeastFixed(const PreparedCloud& source, const PreparedCloud& target,
+                                         const RegistrationParams& params, const RegistrationResult& found) {
+  const bool placed = found.status == RegistrationStatus::Ok || found.status == RegistrationStatus::NotConverged;
+  if (!placed || !(params.settle_reach_in_voxels > 0) || !source.sight || !target.sight) return found;
+  const Eigen::Vector3d step = target.voxel * leastFixedDirection(found);
+  const double limit = params.inlier_distance_in_voxels * target.voxel;
+  const int reach = int(std::ceil(params.settle_reach_in_voxels));
+  auto shiftedBy = [&](double steps) {
+    Eigen::Matrix4d t = found.transform;
+    t.topRightCorner<3, 1>() += steps * step;
+    return t;
+  };
+  std::vector<double> cost;
+  for (int k = -reach; k <= reach; ++k) {
+    const Eigen::Matrix4d t = shiftedBy(k);
+    cost.push_back(inViewCost(source.points, target, t, limit) + inViewCost(target.points, source, t.inverse(), limit));
+  }
+  const std::size_t best = std::size_t(std::min_element(cost.begin(), cost.end()) - cost.begin());
+  double steps = double(best) - reach;
+  if (best > 0 && best + 1 < cost.size()) {
+    const double curvature = cost[best - 1] - 2 * cost[best] + cost[best + 1];
+    if (curvature > 0) steps += 0.5 * (cost[best - 1] - cost[best + 1]) / curvature;
+  }
+  const RegistrationResult settled = movedTo(source, target, params, found, shiftedBy(steps));
+  return settled.status == RegistrationStatus::Ok ? settled : found;
+}
+
 RegistrationResult registerWithoutPose(const PreparedCloud& source, const PreparedCloud& target,
                                        const RegistrationParams& params, double distance) {
   const InitialisationKind kind = params.initialisation;
@@ -445,9 +504,10 @@ RegistrationResult registerPrepared(const PreparedCloud& source, const PreparedC
     r.initialisation = initial ? "given" : "identity";
   } else {
     const double distance = params.inlier_distance_in_voxels * target.voxel;
-    r = reconsiderSlide(source, target, params, distance,
-                        initial ? refine(source, target, params, {*initial, 0, "given"})
-                                : registerWithoutPose(source, target, params, distance));
+    r = settleAlongLeastFixed(source, target, params,
+                              reconsiderSlide(source, target, params, distance,
+                                              initial ? refine(source, target, params, {*initial, 0, "given"})
+                                                      : registerWithoutPose(source, target, params, distance)));
   }
   r.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   return r;

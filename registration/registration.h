@@ -3,7 +3,8 @@
 // or feature-based global alignment), normals and curvature, model reduction by voxel clusters
 // (then thinned onto their local planes), selection of the source's feature points plus an even
 // subset, then RnDICP, then a search for a slide along the least fixed direction that the
-// sensors' views contradict less. Every policy is chosen by name in RegistrationParams.
+// sensors' views contradict less, and a settling along it where both views agree best. Every
+// policy is chosen by name in RegistrationParams.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -80,6 +81,10 @@ struct RegistrationParams {
   double seen_through_weight = 50;
   double seen_through_tolerance_in_voxels = 3;
   double min_seen_through_drop = 0.005;  // a shift replaces ICP's pose where its share seen through is this much smaller
+  // Then, for the same clouds, the pose settles along that direction where the points each sensor
+  // saw of the other lie nearest to it: ICP's border matches and the overlap both pull a scan
+  // towards more overlap, a figure over the points in view does not (docs/benchmarks.md).
+  double settle_reach_in_voxels = 4;     // searched this far each way, a voxel at a time; 0: no settling
   // The result's figures and status.
   double inlier_distance_in_voxels = 2;  // fitness: share of source points with a model point this close
   double min_fitness = 0.3;              // below: status low_overlap

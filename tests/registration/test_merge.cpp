@@ -140,6 +140,20 @@ TEST(PoseGraph, ARegistrationThatSlidAlongTheRowGivesWayToTheRest) {
   EXPECT_LT(worstError(solved, row.truth), 0.001);
 }
 
+TEST(PoseGraph, WithoutPriorsARegistrationThatSlidAlongTheRowGivesWayToTheRest) {
+  // The same row without sensor poses: scan 0 holds the row, the edges alone place the rest, and
+  // their errors of up to 3 mm add up to 3.0 mm at worst. Weighed as it claims, the edge that
+  // slid drags the row 25.6 mm off; weighed against the others under the Cauchy loss, 5.9 mm.
+  Random random(5, 0);
+  Row row = rowOfScans(0.003, random);
+  for (PoseGraphEdge& e : row.edges)
+    if (e.from == 3 && e.to == 1) e.relative = e.relative * pose(0, {0, 0, 1}, {0.06, 0, 0});
+  const double plain = worstError(optimisePoseGraph(row.truth, row.edges, {}, PoseGraphParams{}), row.truth);
+  const double weighed = worstError(optimiseWeighedPoseGraph(row.truth, row.edges, {}, PoseGraphParams{}), row.truth);
+  EXPECT_GT(plain, 0.02);
+  EXPECT_LT(weighed, 0.3 * plain);
+}
+
 TEST(PoseGraph, PoorSensorPosesGiveWayToTheRegistrations) {
   Random random(4, 0);
   const Row row = rowOfScans(0.001, random);  // the registrations are as good as they claim
@@ -196,10 +210,11 @@ void expectPosesRelativeToScanZero(const MergeResult& r, const CutSession& s, do
 }
 
 // Crops of a fused fragment are not what a sensor at their origin saw, as a session's scans are
-// (formats.md section 1), so the slide search, which needs that, is off for them.
+// (formats.md section 1), so the slide search and the settling, which need that, are off for them.
 MergeParams withoutSensorOrigins() {
   MergeParams params;
   params.registration.slide_search_share = 0;
+  params.registration.settle_reach_in_voxels = 0;
   return params;
 }
 
@@ -350,6 +365,24 @@ SimulatedViews startOfSeed31sRow(const test::ScratchDir& dir, bool hide_poses, s
   SimulatedViews row = simulateViews(dir, 320, 240, hide_poses, {}, 8, 31);
   row.session.scans.resize(views);
   return row;
+}
+
+TEST(Merge, AStepDrawnTowardsMoreOverlapSettlesWhereBothViewsAgree) {
+  // Scans 1 and 0 of this row, registered from the true step in their sensor frames: ICP's
+  // matches onto the end of scan 0's view draw scan 1 25 mm back along the row, where the
+  // views overlap more. Settled where the points each sensor saw of the other lie nearest to
+  // it, the step is 5 mm off.
+  test::ScratchDir dir;
+  const auto [session, truth] = simulateViews(dir, 320, 240, true, {}, 8, 5);
+  const Eigen::Matrix4d step = trueRelativePose(truth, 0, 1);
+  const CloudData source = loadScan(session.scans[1]).data, target = loadScan(session.scans[0]).data;
+  RegistrationParams params;
+  const RegistrationResult settled = registerClouds(source, target, params, step, true);
+  params.settle_reach_in_voxels = 0;
+  const RegistrationResult drawn = registerClouds(source, target, params, step, true);
+  EXPECT_EQ(settled.status, RegistrationStatus::Ok);
+  EXPECT_GT(truth::translationError(drawn.transform, step), 0.015);
+  EXPECT_LT(truth::translationError(settled.transform, step), 0.01);
 }
 
 TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
