@@ -304,11 +304,14 @@ struct NeighbourViews {
   Eigen::Matrix4d step;
 };
 
-NeighbourViews neighbourViews(test::ScratchDir& dir) {
-  const auto [session, truth] = simulateViews(dir, 320, 240, false, {}, 8, 2);
-  return {loadScan(session.scans[1]).data, loadScan(session.scans[0]).data,
-          trueRelativePose(truth, 0, 1)};
+// Scans `from` and `to` of the eight views at 320 x 240 along the row of kitchen `seed`, and
+// the true step from one to the other.
+NeighbourViews viewsOfRow(test::ScratchDir& dir, unsigned seed, std::size_t from, std::size_t to) {
+  const auto [session, truth] = simulateViews(dir, 320, 240, false, {}, 8, seed);
+  return {loadScan(session.scans[from]).data, loadScan(session.scans[to]).data, trueRelativePose(truth, to, from)};
 }
+
+NeighbourViews neighbourViews(test::ScratchDir& dir) { return viewsOfRow(dir, 2, 1, 0); }
 
 TEST(Merge, MatchesOntoTheBorderOfAViewDoNotShortenTheStepToTheNext) {
   // Scan 1 sees the row beyond the end of scan 0's view. On the surfaces as the noise left them
@@ -348,15 +351,13 @@ TEST(Merge, ARegistrationWithoutPoseThatSlidAlongTheRowIsPutBackByWhatTheSensors
   // where scan 2's sensor saw beyond them; the slide search finds the pose that contradicts
   // neither view, within a few millimetres of the true step.
   test::ScratchDir dir;
-  const auto [session, truth] = simulateViews(dir, 320, 240, true, {}, 8, 2);
-  const Eigen::Matrix4d step = trueRelativePose(truth, 2, 3);
-  const CloudData source = loadScan(session.scans[3]).data, target = loadScan(session.scans[2]).data;
+  const NeighbourViews views = viewsOfRow(dir, 2, 3, 2);
   RegistrationParams params;
-  const RegistrationResult searched = registerClouds(source, target, params, std::nullopt, true);
-  const RegistrationResult slid = registerClouds(source, target, params);  // no sensor origin known: no search
+  const RegistrationResult searched = registerClouds(views.source, views.target, params, std::nullopt, true);
+  const RegistrationResult slid = registerClouds(views.source, views.target, params);  // no sensor origin known: no search
   EXPECT_EQ(searched.status, RegistrationStatus::Ok);
-  EXPECT_LT(truth::translationError(searched.transform, step), 0.015);
-  EXPECT_GT(truth::translationError(slid.transform, step), 0.05);
+  EXPECT_LT(truth::translationError(searched.transform, views.step), 0.015);
+  EXPECT_GT(truth::translationError(slid.transform, views.step), 0.05);
 }
 
 // The first `views` of eight along seed 31's row, where scan 3 overlaps scans 2 and 1 too little
@@ -373,16 +374,14 @@ TEST(Merge, AStepDrawnTowardsMoreOverlapSettlesWhereBothViewsAgree) {
   // views overlap more. Settled where the points each sensor saw of the other lie nearest to
   // it, the step is 5 mm off.
   test::ScratchDir dir;
-  const auto [session, truth] = simulateViews(dir, 320, 240, true, {}, 8, 5);
-  const Eigen::Matrix4d step = trueRelativePose(truth, 0, 1);
-  const CloudData source = loadScan(session.scans[1]).data, target = loadScan(session.scans[0]).data;
+  const NeighbourViews views = viewsOfRow(dir, 5, 1, 0);
   RegistrationParams params;
-  const RegistrationResult settled = registerClouds(source, target, params, step, true);
+  const RegistrationResult settled = registerClouds(views.source, views.target, params, views.step, true);
   params.settle_reach_in_voxels = 0;
-  const RegistrationResult drawn = registerClouds(source, target, params, step, true);
+  const RegistrationResult drawn = registerClouds(views.source, views.target, params, views.step, true);
   EXPECT_EQ(settled.status, RegistrationStatus::Ok);
-  EXPECT_GT(truth::translationError(drawn.transform, step), 0.015);
-  EXPECT_LT(truth::translationError(settled.transform, step), 0.01);
+  EXPECT_GT(truth::translationError(drawn.transform, views.step), 0.015);
+  EXPECT_LT(truth::translationError(settled.transform, views.step), 0.01);
 }
 
 TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
