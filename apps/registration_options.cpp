@@ -25,7 +25,7 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
             {{"none", RejectionKind::None}, {"distance", RejectionKind::Distance}, {"statistical", RejectionKind::Statistical}},
             "Rejection of unlikely matches: none, distance, statistical (Zhang's adaptive threshold)")->group(g);
   sub.add_flag("--reject-border-matches", p.reject_border_matches,
-               "Drop matches onto the target's boundary points (data beyond its border has no true match) before the rejection rule")->group(g);
+               "Drop matches onto the target's boundary points (data beyond its border has no true match) before the rejection rule (always where the pose settles along the row afterwards)")->group(g);
   addChoice(sub, "--estimator", p.estimator,
             {{"svd", EstimatorKind::Svd}, {"point-to-plane", EstimatorKind::PointToPlane}, {"robust", EstimatorKind::RobustPointToPlane}},
             "Transform estimation: svd (point-to-point), point-to-plane, robust (Ceres, robust loss)")->group(g);

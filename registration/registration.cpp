@@ -22,7 +22,7 @@ struct PreparedCloud {
   Cloud points;    // voxel centroids with normals and curvature
   Cloud data;      // the feature points plus an even subset: what drives the iteration
   Cloud coarse;    // a coarser reduction for the global alignment's descriptors
-  std::vector<bool> border;  // of `points`, where the sensor's view of the surface ends; only with reject_border_matches
+  std::vector<bool> border;  // of `points`, where the sensor's view of the surface ends; with reject_border_matches or a known sensor
   double voxel = 0;
   double coarse_spacing = 0;        // median point spacing of `coarse`
   bool color = false;
@@ -79,7 +79,7 @@ Cloud selectDataPoints(const KnnIndex& index, const RegistrationParams& params) 
   return data;
 }
 
-IcpComponents makeComponents(const RegistrationParams& params, const PreparedCloud& target, bool color) {
+IcpComponents makeComponents(const RegistrationParams& params, const PreparedCloud& target, bool color, bool drop_border_matches) {
   const double voxel = target.voxel;
   IcpComponents c;
   if (params.correspondence == CorrespondenceKind::Feature) {
@@ -96,7 +96,7 @@ IcpComponents makeComponents(const RegistrationParams& params, const PreparedClo
     case RejectionKind::Distance: c.rejector = makeDistanceRejection(params.max_distance_in_voxels * voxel); break;
     case RejectionKind::Statistical: c.rejector = makeStatisticalRejection(voxel); break;
   }
-  if (params.reject_border_matches) c.rejector = makeBorderRejection(target.border, std::move(c.rejector));
+  if (drop_border_matches) c.rejector = makeBorderRejection(target.border, std::move(c.rejector));
   switch (params.estimator) {
     case EstimatorKind::Svd: c.estimator = makeSvdEstimator(); break;
     case EstimatorKind::PointToPlane: c.estimator = makePointToPlaneEstimator(); break;
@@ -219,6 +219,14 @@ void measureResult(const PreparedCloud& source, const PreparedCloud& target, Reg
   r.information = fit.hessian / (sigma * sigma);
 }
 
+// Whether the pose will settle along its least fixed direction (settleAlongLeastFixed). Then ICP
+// drops the matches onto the target's border: their pull towards the target's interior, which
+// otherwise holds a start off along a plain row, is the settling's job, and it also leans the
+// rest of the pose (docs/benchmarks.md, registration).
+bool settles(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params) {
+  return params.settle_reach_in_voxels > 0 && source.sight && target.sight;
+}
+
 RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& target, const RegistrationParams& params,
                           const Start& start) {
   const double voxel = target.voxel;
@@ -226,8 +234,10 @@ RegistrationResult refine(const PreparedCloud& source, const PreparedCloud& targ
   icp.max_iterations = params.max_iterations;
   icp.rotation_epsilon = params.rotation_epsilon;
   icp.translation_epsilon = params.translation_epsilon_in_voxels * voxel;
-  const IcpState state = match(target.points, source.data, makeComponents(params, target, source.color && target.color),
-                               icp, Eigen::Isometry3d(start.transform));
+  const bool drop_border_matches = params.reject_border_matches || settles(source, target, params);
+  const IcpState state = match(target.points, source.data,
+                               makeComponents(params, target, source.color && target.color, drop_border_matches), icp,
+                               Eigen::Isometry3d(start.transform));
   RegistrationResult r;
   r.transform = state.transform.matrix();
   r.iterations = state.iterations;
@@ -376,7 +386,7 @@ double inViewCost(const Cloud& points, const PreparedCloud& viewer, const Eigen:
 RegistrationResult settleAlongLeastFixed(const PreparedCloud& source, const PreparedCloud& target,
                                          const RegistrationParams& params, const RegistrationResult& found) {
   const bool placed = found.status == RegistrationStatus::Ok || found.status == RegistrationStatus::NotConverged;
-  if (!placed || !(params.settle_reach_in_voxels > 0) || !source.sight || !target.sight) return found;
+  if (!placed || !settles(source, target, params)) return found;
   const Eigen::Vector3d step = target.voxel * leastFixedDirection(found);
   const double limit = params.inlier_distance_in_voxels * target.voxel;
   const int reach = int(std::ceil(params.settle_reach_in_voxels));
@@ -467,7 +477,7 @@ PreparedCloudPtr prepareCloud(const CloudData& data, double voxel, const Registr
   thinning.threads = params.threads;
   projectOntoLocalPlanes(prepared->points, thinning);
   prepared->index = std::make_unique<KnnIndex>(prepared->points, params.threads);
-  if (params.reject_border_matches) {
+  if (params.reject_border_matches || seen_from_viewpoint) {
     BoundaryParams border;
     border.neighbours = params.normal_neighbours;
     border.threads = params.threads;

@@ -58,7 +58,8 @@ struct RegistrationParams {
   RejectionKind rejection = RejectionKind::Statistical;
   bool reject_border_matches = false;      // before that, drop matches onto the model's boundary points: unbiased
                                            // from a good start, but the pull they exert is often all that
-                                           // corrects a start off along a featureless row (docs/benchmarks.md)
+                                           // corrects a start off along a featureless row (docs/benchmarks.md);
+                                           // dropped anyway where the pose settles along the row afterwards
   double max_distance_in_voxels = 5;       // the distance rejector's limit
   EstimatorKind estimator = EstimatorKind::PointToPlane;
   RobustLoss loss = RobustLoss::Huber;

@@ -46,25 +46,46 @@ void transformCloud(Cloud& cloud, const Eigen::Isometry3d& t) {
   }
 }
 
+// The ground of a model in scan 0's sensor frame, where up is known only roughly: the sensor's
+// -y, off by its unknown pitch and roll. The pieces up to kRoughTilt off it give a first ground;
+// the floor is then fitted again with up along the last ground, at the usual tilt, until it
+// turns less than kSettledDeg. A fit leans towards the up it is given: for a camera looking 28
+// degrees down the first fit was 6 degrees off, the second 1, the third 0.13
+// (MapJob.WithoutPosesTheMapIsLevelledOnTheFloor).
+std::optional<Eigen::Vector4d> groundInSensorFrame(const Cloud& model, const MapParams& params) {
+  constexpr double kRoughTilt = 45, kSettledDeg = 0.05;
+  constexpr int kMaxFits = 4;
+  SupportParams support = params.environment.support;
+  support.up = -Eigen::Vector3d::UnitY();
+  support.planes.max_tilt_deg = kRoughTilt;
+  std::optional<Eigen::Vector4d> ground = findSupportSurfaces(model, support).ground;
+  support.planes.max_tilt_deg = params.environment.support.planes.max_tilt_deg;
+  for (int fit = 0; ground && fit < kMaxFits; ++fit) {
+    support.up = ground->head<3>();
+    const std::optional<Eigen::Vector4d> again = findSupportSurfaces(model, support).ground;
+    if (!again) break;
+    const double turned = std::acos(std::clamp(again->head<3>().dot(support.up), -1.0, 1.0)) * 180 / M_PI;
+    ground = again;
+    if (turned < kSettledDeg) break;
+  }
+  return ground;
+}
+
 // Without any known pose the model is in scan 0's sensor frame (x right, y down, z forward).
 // Formats.md: the map frame is then scan 0's frame turned so that +z is up (the ground's normal)
 // with its origin on the ground below scan 0's sensor.
 Eigen::Isometry3d levelledFrame(const Cloud& model, const MapParams& params) {
-  SupportParams support = params.environment.support;
-  support.up = -Eigen::Vector3d::UnitY();
-  support.planes.max_tilt_deg = 30;  // the sensor's roll and pitch are unknown
-  const SupportScene scene = findSupportSurfaces(model, support);
-  if (!scene.ground) return Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));  // y down -> z up
-  const Eigen::Vector3d n = scene.ground->head<3>();
+  const std::optional<Eigen::Vector4d> ground = groundInSensorFrame(model, params);
+  if (!ground) return Eigen::Isometry3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()));  // y down -> z up
+  const Eigen::Vector3d n = ground->head<3>();
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d below_sensor = -(*scene.ground)[3] * n;  // the sensor (origin) projected onto the ground
+  const Eigen::Vector3d below_sensor = -(*ground)[3] * n;  // the sensor (origin) projected onto the ground
   t.translation() = -(t.linear() * below_sensor);
   return t;
 }
 
-void levelIfNeeded(MapResult& r, const MapParams& params) {
-  if (r.merged.world_frame) return;
+void level(MapResult& r, const MapParams& params) {
   const Eigen::Isometry3d t = levelledFrame(r.merged.model.cloud, params);
   transformCloud(r.merged.model.cloud, t);
   if (r.merged.open_model) transformCloud(r.merged.open_model->cloud, t);
@@ -281,7 +302,7 @@ MapResult buildMap(const Session& session, const MapParams& params, const nlohma
   for (const MergedScan& s : r.merged.scans)
     if (s.status != RegistrationStatus::Ok) r.left_out.push_back(s.entry.file + ": " + statusName(s.status) + " (" + s.why + ")");
   if (r.merged.model.size() == 0) throw InputError(session.directory, "no scan of state closed could be registered: nothing to map");
-  levelIfNeeded(r, params);
+  if (!r.merged.world_frame) timed(r, "levelling", [&] { level(r, params); });
   if (params.model_resample_step > 0) timed(r, "RMLS resampling", [&] { resampleModels(r.merged, params); });
   EnvironmentParams environment = params.environment;
   environment.seed = params.seed;

@@ -53,8 +53,8 @@ add_executable(test_classification classification/test_classification.cpp classi
 target_link_libraries(test_classification PRIVATE kitchenmap_test_support kitchenmap_classification GTest::gtest_main)
 gtest_discover_tests(test_classification DISCOVERY_TIMEOUT 60)
 
-add_executable(test_semantic_map semantic_map/test_map_reader.cpp)
-target_link_libraries(test_semantic_map PRIVATE kitchenmap_test_support kitchenmap_semantic_map GTest::gtest_main)
+add_executable(test_semantic_map semantic_map/test_map_job.cpp semantic_map/test_map_reader.cpp)
+target_link_libraries(test_semantic_map PRIVATE kitchenmap_test_support kitchenmap_semantic_map kitchenmap_simulation GTest::gtest_main)
 gtest_discover_tests(test_semantic_map DISCOVERY_TIMEOUT 60)
 
 add_executable(test_segmentation segmentation/test_concave_outline.cpp segmentation/test_fronts.cpp segmentation/test_obstacles.cpp segmentation/test_segmentation.cpp

@@ -372,7 +372,8 @@ TEST(Merge, AStepDrawnTowardsMoreOverlapSettlesWhereBothViewsAgree) {
   // Scans 1 and 0 of this row, registered from the true step in their sensor frames: ICP's
   // matches onto the end of scan 0's view draw scan 1 25 mm back along the row, where the
   // views overlap more. Settled where the points each sensor saw of the other lie nearest to
-  // it, the step is 5 mm off.
+  // it (with ICP's matches onto the border dropped, as they are where the pose settles), the
+  // step is 4 mm off.
   test::ScratchDir dir;
   const NeighbourViews views = viewsOfRow(dir, 5, 1, 0);
   RegistrationParams params;
