@@ -60,6 +60,16 @@ Eigen::Vector3d centreOnPlane(const Cloud& cloud, const SupportSurface& s) {
   return mean - heightAbove(s, mean) * s.plane.head<3>();
 }
 
+// The lowest of the large pieces (at least 30% of the largest one's area); none without pieces.
+std::optional<Eigen::Vector4d> lowestLargePiece(const std::vector<SupportSurface>& pieces) {
+  if (pieces.empty()) return std::nullopt;
+  const double large = 0.3 * pieces.front().area;
+  std::optional<std::size_t> lowest;
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    if (pieces[i].area >= large && (!lowest || -pieces[i].plane[3] < -pieces[*lowest].plane[3])) lowest = i;
+  return pieces[*lowest].plane;
+}
+
 }  // namespace
 
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& p) {
@@ -94,18 +104,14 @@ Eigen::Vector3d dominantPlaneNormal(const Cloud& cloud, std::uint64_t seed) {
   return fit.normal.dot(-fit.centroid) < 0 ? -fit.normal : fit.normal;
 }
 
+std::optional<Eigen::Vector4d> findGround(const Cloud& cloud, const SupportParams& params) {
+  return lowestLargePiece(findHorizontalPieces(cloud, params));
+}
+
 SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params, const std::optional<Eigen::Vector4d>& ground) {
   SupportScene scene;
   std::vector<SupportSurface> pieces = findHorizontalPieces(cloud, params);
-  scene.ground = ground;
-  if (!scene.ground && !pieces.empty()) {
-    // The lowest of the large pieces (at least 30% of the largest one's area).
-    const double large = 0.3 * pieces.front().area;
-    std::optional<std::size_t> lowest;
-    for (std::size_t i = 0; i < pieces.size(); ++i)
-      if (pieces[i].area >= large && (!lowest || -pieces[i].plane[3] < -pieces[*lowest].plane[3])) lowest = i;
-    scene.ground = pieces[*lowest].plane;
-  }
+  scene.ground = ground ? ground : lowestLargePiece(pieces);
   if (scene.ground)
     for (SupportSurface& s : pieces) s.height = scene.ground->head<3>().dot(s.centre) + (*scene.ground)[3];
   // Every piece is judged against all the others before any is moved out.

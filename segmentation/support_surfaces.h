@@ -51,7 +51,11 @@ inline double heightAbove(const SupportSurface& surface, const Eigen::Vector3d& 
 // centre's along up).
 std::vector<SupportSurface> findHorizontalPieces(const Cloud& cloud, const SupportParams& params);
 
-// Needs normals. `ground`: a known ground plane (else the lowest of the large pieces).
+// Needs normals. The ground alone: the lowest of the large horizontal pieces (at least 30% of
+// the largest one's area), as findSupportSurfaces takes it.
+std::optional<Eigen::Vector4d> findGround(const Cloud& cloud, const SupportParams& params);
+
+// Needs normals. `ground`: a known ground plane (else findGround's).
 SupportScene findSupportSurfaces(const Cloud& cloud, const SupportParams& params,
                                  const std::optional<Eigen::Vector4d>& ground = std::nullopt);
 

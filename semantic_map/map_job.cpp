@@ -58,11 +58,11 @@ std::optional<Eigen::Vector4d> groundInSensorFrame(const Cloud& model, const Map
   SupportParams support = params.environment.support;
   support.up = -Eigen::Vector3d::UnitY();
   support.planes.max_tilt_deg = kRoughTilt;
-  std::optional<Eigen::Vector4d> ground = findSupportSurfaces(model, support).ground;
+  std::optional<Eigen::Vector4d> ground = findGround(model, support);
   support.planes.max_tilt_deg = params.environment.support.planes.max_tilt_deg;
   for (int fit = 0; ground && fit < kMaxFits; ++fit) {
     support.up = ground->head<3>();
-    const std::optional<Eigen::Vector4d> again = findSupportSurfaces(model, support).ground;
+    const std::optional<Eigen::Vector4d> again = findGround(model, support);
     if (!again) break;
     const double turned = std::acos(std::clamp(again->head<3>().dot(support.up), -1.0, 1.0)) * 180 / M_PI;
     ground = again;
