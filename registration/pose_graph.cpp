@@ -188,8 +188,11 @@ std::vector<Eigen::Isometry3d> optimiseWeighedPoseGraph(const std::vector<Eigen:
   const std::optional<double> prior_sigma = priorSigmaFromEdges(edges, priors);
   // Without priors, the edges (at least kMinEdges of them) are still weighed against each other.
   if (!prior_sigma && (!priors.empty() || edges.size() < kMinEdges)) return optimisePoseGraph(initial, edges, priors, params, held);
-  const double sigma = prior_sigma ? std::max(params.min_prior_sigma, *prior_sigma) : 0.0;
-  for (PosePrior& p : priors) p.weight = 1 / (sigma * sigma);
+  double sigma = 0;  // without priors nothing to weigh them by (PoseGraphWeights: their own weights kept)
+  if (prior_sigma) {
+    sigma = std::max(params.min_prior_sigma, *prior_sigma);
+    for (PosePrior& p : priors) p.weight = 1 / (sigma * sigma);
+  }
   const std::vector<Eigen::Isometry3d> poses = optimisePoseGraph(initial, edges, priors, params, held);
   double chi_square = 0;
   for (const PoseGraphEdge& e : edges) chi_square += edgeChiSquare(e, poses, params.metres_per_radian);
