@@ -22,10 +22,16 @@ using Fb = CGAL::Alpha_shape_face_base_2<Kernel>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using AlphaShape = CGAL::Alpha_shape_2<CGAL::Delaunay_triangulation_2<Kernel, Tds>>;
 using Vertex = AlphaShape::Vertex_handle;
+// A boundary vertex by its point: keyed by the handle, a pointer, the loops would be walked in
+// the order of memory addresses, and where the walk begins changes the simplified outline from
+// one run to the next.
+using VertexKey = std::pair<double, double>;
+
+VertexKey keyOf(const Vertex& v) { return {v->point().x(), v->point().y()}; }
 
 // The boundary edges, each directed so that the shape's interior lies on its left.
-std::map<Vertex, Vertex> directedBoundary(const AlphaShape& shape) {
-  std::map<Vertex, Vertex> next;
+std::map<VertexKey, VertexKey> directedBoundary(const AlphaShape& shape) {
+  std::map<VertexKey, VertexKey> next;
   for (auto e = shape.alpha_shape_edges_begin(); e != shape.alpha_shape_edges_end(); ++e) {
     if (shape.classify(*e) != AlphaShape::REGULAR) continue;
     auto face = e->first;
@@ -35,21 +41,22 @@ std::map<Vertex, Vertex> directedBoundary(const AlphaShape& shape) {
       face = mirror.first, i = mirror.second;
     }
     // In a counter-clockwise face the edge opposite vertex i runs ccw(i) -> cw(i) with the face on its left.
-    next[face->vertex(AlphaShape::ccw(i))] = face->vertex(AlphaShape::cw(i));
+    next[keyOf(face->vertex(AlphaShape::ccw(i)))] = keyOf(face->vertex(AlphaShape::cw(i)));
   }
   return next;
 }
 
-// Loops of the boundary; the one of largest area.
-std::vector<Eigen::Vector2d> largestLoop(std::map<Vertex, Vertex> next) {
+// Loops of the boundary; the one of largest area, from its lowest point (in x, then y).
+std::vector<Eigen::Vector2d> largestLoop(std::map<VertexKey, VertexKey> next) {
   std::vector<Eigen::Vector2d> best;
   double best_area = 0;
   while (!next.empty()) {
     std::vector<Eigen::Vector2d> loop;
-    Vertex start = next.begin()->first, v = start;
+    const VertexKey start = next.begin()->first;
+    VertexKey v = start;
     while (next.count(v)) {
-      loop.emplace_back(v->point().x(), v->point().y());
-      const Vertex w = next[v];
+      loop.emplace_back(v.first, v.second);
+      const VertexKey w = next[v];
       next.erase(v);
       v = w;
     }

@@ -1,5 +1,8 @@
 // A table top's concave outline follows an L-shaped top where the convex hull would cover the
 // missing corner; its mesh covers exactly the outline's area.
+#include <algorithm>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "core/polygon.h"
@@ -29,6 +32,24 @@ TEST(ConcaveOutline, FollowsAnLShapedTop) {
   const Eigen::Vector2d c = areaCentroid(outline);  // of an L: (5/12, 5/12)
   EXPECT_NEAR(c.x(), 5.0 / 12, 0.01);
   EXPECT_NEAR(c.y(), 5.0 / 12, 0.01);
+}
+
+TEST(ConcaveOutline, DoesNotDependOnTheOrderOfThePoints) {
+  // A ragged top, as a scan gives it: the same points in another order give the same outline,
+  // begun at the same vertex (its lowest in x, then y).
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> jitter(-0.003, 0.003);
+  std::vector<Eigen::Vector2d> points = lShapedTop();
+  for (Eigen::Vector2d& p : points) p += Eigen::Vector2d(jitter(random), jitter(random));
+  const std::vector<Eigen::Vector2d> outline = concaveOutline(points, 0.04, 0.005);
+  std::reverse(points.begin(), points.end());
+  const std::vector<Eigen::Vector2d> reversed = concaveOutline(points, 0.04, 0.005);
+  std::shuffle(points.begin(), points.end(), random);
+  const std::vector<Eigen::Vector2d> shuffled = concaveOutline(points, 0.04, 0.005);
+  ASSERT_GE(outline.size(), 6u);
+  EXPECT_EQ(outline, reversed);
+  EXPECT_EQ(outline, shuffled);
+  for (const Eigen::Vector2d& p : outline) EXPECT_LE(outline.front().x(), p.x());
 }
 
 TEST(PolygonMesh, CoversTheConcaveOutlineExactly) {
