@@ -56,7 +56,7 @@ void addRegistrationOptions(CLI::App& sub, RegistrationParams& p) {
   sub.add_option("--rotation-epsilon", p.rotation_epsilon, "Converged when an iteration rotates less (radians) ...")->capture_default_str()->group(g);
   sub.add_option("--translation-epsilon", p.translation_epsilon_in_voxels, "... and moves less (voxels)")->capture_default_str()->group(g);
   sub.add_option("--inlier-distance", p.inlier_distance_in_voxels, "Fitness counts source points this close to the target, in voxels")->capture_default_str()->group(g);
-  sub.add_option("--min-fitness", p.min_fitness, "Below this fitness the status is low_overlap")->capture_default_str()->group(g);
+  sub.add_option("--min-fitness", p.min_fitness, "Below this fitness the status is low_overlap (in a session, pairs of one front state without both sensor poses have --min-fitness-without-poses)")->capture_default_str()->group(g);
   sub.add_flag("!--keep-outliers", p.remove_outliers, "Skip the statistical outlier removal of step 1")->group(g);
 }
 
@@ -84,6 +84,10 @@ void addMergeOptions(CLI::App& sub, MergeParams& p) {
   sub.add_option("--max-seen-through", p.max_seen_through,
                  "Without every sensor pose: a registration is failed where this share of the scan's points lies where a placed "
                  "neighbour's sensor saw beyond them")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--min-fitness-without-poses", p.min_fitness_without_poses,
+                 "The least fitness of a registration between scans of one front state that do not both have a sensor pose "
+                 "(--min-fitness: the least of the others)")
       ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
   sub.add_option("--prior-sigma", p.prior_sigma,
                  "How far a known sensor pose may be off, in metres, where the pose graph cannot estimate it "

@@ -37,18 +37,27 @@ std::optional<Eigen::Matrix4d> startFor(const Session& session, std::size_t i, s
   return std::nullopt;
 }
 
-// The registration of scan i onto scan j. With both sensor poses known the start is near and
+// How scan i is registered onto scan j. With both sensor poses known the start is near and
 // the pose graph weighs the priors, so the slide search and the settling are off: from sensor
-// poses the search found slides that were not there (docs/benchmarks.md, issue 8).
-RegistrationResult registerScanOnto(const Session& session, std::size_t i, std::size_t j,
-                                    const std::vector<PreparedCloudPtr>& prepared, const MergeParams& params,
-                                    const std::optional<Eigen::Matrix4d>& start) {
+// poses the search found slides that were not there (docs/benchmarks.md, issue 8). Without
+// them, a pair in one front state has a least fitness of its own: what the sensors around saw
+// can refute its placement (contradictionOf), which scans of the other state cannot.
+RegistrationParams registrationParamsFor(const Session& session, std::size_t i, std::size_t j,
+                                         const MergeParams& params) {
   RegistrationParams registration = params.registration;
   if (session.scans[i].sensor_pose && session.scans[j].sensor_pose) {
     registration.slide_search_share = 0;
     registration.settle_reach_in_voxels = 0;
+  } else if (session.scans[i].state == session.scans[j].state) {
+    registration.min_fitness = params.min_fitness_without_poses;
   }
-  return registerPrepared(*prepared[i], *prepared[j], registration, start);
+  return registration;
+}
+
+RegistrationResult registerScanOnto(const Session& session, std::size_t i, std::size_t j,
+                                    const std::vector<PreparedCloudPtr>& prepared, const MergeParams& params,
+                                    const std::optional<Eigen::Matrix4d>& start) {
+  return registerPrepared(*prepared[i], *prepared[j], registrationParamsFor(session, i, j, params), start);
 }
 
 std::size_t firstNeighbour(std::size_t i, const MergeParams& params) {
@@ -172,11 +181,12 @@ MergedScan placeFirstScan(const Session& session, std::vector<Eigen::Isometry3d>
 bool isOk(const RegistrationResult& r) { return r.status == RegistrationStatus::Ok; }
 
 // Why a scan without a placement is left out, from its best attempt.
-std::string whyLeftOut(const Session& session, const Attempt* best, const MergeParams& params) {
+std::string whyLeftOut(const Session& session, std::size_t i, const Attempt* best, const MergeParams& params) {
   if (!best) return "no scan before it was placed to register onto";
   if (!best->contradiction.empty()) return best->contradiction;
   char fitness[64];
-  std::snprintf(fitness, sizeof fitness, "fitness %.2f, least %.2f", best->result.fitness, params.registration.min_fitness);
+  const double least = registrationParamsFor(session, i, best->neighbour, params).min_fitness;
+  std::snprintf(fitness, sizeof fitness, "fitness %.2f, least %.2f", best->result.fitness, least);
   return "best registration onto " + session.scans[best->neighbour].file + ": " + statusName(best->result.status) + " (" + fitness + ")";
 }
 
@@ -220,7 +230,7 @@ MergedScan placeScan(const Session& session, std::size_t i, const std::vector<Pr
     m.fitness = best->result.fitness;
     m.rmse = best->result.rmse;
   }
-  if (!estimate) m.why = whyLeftOut(session, best, params);
+  if (!estimate) m.why = whyLeftOut(session, i, best, params);
   poses[i] = estimate ? *estimate : (sensor_pose ? *sensor_pose : poses[i - 1]);
   return m;
 }

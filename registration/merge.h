@@ -32,6 +32,12 @@ struct MergeParams {
   // sensor of a placed neighbour saw beyond them (plus the share of theirs its sensor saw beyond;
   // only without every sensor pose known, when the scans keep what their sensors saw).
   double max_seen_through = 0.1;
+  // The least fitness of a pair in one front state without both sensor poses (min_fitness is
+  // the least of the others). Such a scan has no prior to place it when its registrations fail,
+  // so it is left out; and the check above refutes a wrong pose from the views themselves.
+  // Where both poses are known, a pair this low adds little to its priors but noise; across
+  // front states the check cannot tell (docs/benchmarks.md, issue 8).
+  double min_fitness_without_poses = 0.2;
   double model_voxel = 0.005;   // metres: the fused model's voxel (environment modelling works on it)
   double model_normal_radius = 0.03;  // metres: neighbourhood of the model's normals and curvature
   // Metres: how far a known sensor pose may be off. Its prior in the pose graph weighs 1 / sigma^2,

@@ -386,13 +386,15 @@ TEST(Merge, AStepDrawnTowardsMoreOverlapSettlesWhereBothViewsAgree) {
 }
 
 TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
-  // The first four views of a row of like units, poses unknown. Scan 3 overlaps scans 2 and 1
-  // too little to be registered onto them; onto scan 0 it registers with enough overlap, but
-  // metres along the row, where the sensors of scans 0-2 saw beyond what it puts there. That
-  // registration is failed, so scan 3 is left out rather than merged wrongly.
+  // The first four views of a row of like units, poses unknown. At a least fitness of 0.3
+  // scan 3 overlaps scans 2 and 1 too little to be registered onto them; onto scan 0 it
+  // registers with enough overlap, but metres along the row, where the sensors of scans 0-2 saw
+  // beyond what it puts there. That registration is failed, so scan 3 is left out rather than
+  // merged wrongly. (At the default least without poses, 0.2, it registers onto scan 2, right.)
   test::ScratchDir dir;
   const auto [session, truth] = startOfSeed31sRow(dir, true, 4);
   MergeParams params;
+  params.min_fitness_without_poses = 0.3;
   const MergeResult checked = mergeSession(session, params);
   ASSERT_EQ(checked.scans.size(), 4u);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -405,6 +407,9 @@ TEST(Merge, AScanWhoseRegistrationContradictsWhatTheSensorsSawIsLeftOut) {
   const MergeResult unchecked = mergeSession(session, params);
   EXPECT_EQ(unchecked.scans[3].status, RegistrationStatus::Ok);
   EXPECT_GT(translationOffTruth(unchecked, truth, 3), 0.5);
+  const MergeResult by_default = mergeSession(session, MergeParams{});
+  EXPECT_EQ(by_default.scans[3].status, RegistrationStatus::Ok);
+  EXPECT_LT(translationOffTruth(by_default, truth, 3), 0.05);
 }
 
 TEST(Merge, AScanThatOverlapsItsPredecessorsTooLittleIsJoinedByTheScanAfterIt) {
@@ -498,6 +503,23 @@ TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
   test::ScratchDir dir;
   const auto [session, truth] = simulateViews(dir, 240, 180, true, {0}, 6);
   const MergeResult r = mergeSession(session, MergeParams{});
+  ASSERT_EQ(r.scans.size(), 12u);
+  for (std::size_t i = 6; i < 12; ++i) {
+    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
+    EXPECT_LT(translationOffTruth(r, truth, i), 0.05) << i;
+  }
+}
+
+TEST(Merge, APassBegunWithoutPoseIsNotPlacedByALowFitOntoTheOtherState) {
+  // The same session, with any fit let through between scans of one state: let through onto
+  // the last closed scans too, at the far end of a row of like units, the first open-state scan
+  // registers somewhere along the row, and the closed scans cannot refute that (their fronts are
+  // shut). Across states the least fitness stays min_fitness, and the pass is placed right.
+  test::ScratchDir dir;
+  const auto [session, truth] = simulateViews(dir, 240, 180, true, {0}, 6);
+  MergeParams params;
+  params.min_fitness_without_poses = 0.01;
+  const MergeResult r = mergeSession(session, params);
   ASSERT_EQ(r.scans.size(), 12u);
   for (std::size_t i = 6; i < 12; ++i) {
     EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
