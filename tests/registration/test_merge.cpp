@@ -497,12 +497,12 @@ TEST(Merge, TheClosedStatesPosesDoNotDependOnTheOpenStatesScans) {
   }
 }
 
-TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
-  // Poses unknown: the first open-state scan, taken where the path began again, is registered
-  // against the first closed scans, and the open pass follows it, near the truth.
+// Six views a state with the first front opened, poses unknown, merged with `params`: every
+// open-state scan is placed within 5 cm of the truth.
+void expectTheOpenPassPlaced(const MergeParams& params) {
   test::ScratchDir dir;
   const auto [session, truth] = simulateViews(dir, 240, 180, true, {0}, 6);
-  const MergeResult r = mergeSession(session, MergeParams{});
+  const MergeResult r = mergeSession(session, params);
   ASSERT_EQ(r.scans.size(), 12u);
   for (std::size_t i = 6; i < 12; ++i) {
     EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
@@ -510,21 +510,20 @@ TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
   }
 }
 
+TEST(Merge, WithoutPosesTheOpenStatePassIsRegisteredWhereThePathBegan) {
+  // The first open-state scan, taken where the path began again, is registered against the
+  // first closed scans, and the open pass follows it, near the truth.
+  expectTheOpenPassPlaced(MergeParams{});
+}
+
 TEST(Merge, APassBegunWithoutPoseIsNotPlacedByALowFitOntoTheOtherState) {
   // The same session, with any fit let through between scans of one state: let through onto
   // the last closed scans too, at the far end of a row of like units, the first open-state scan
   // registers somewhere along the row, and the closed scans cannot refute that (their fronts are
   // shut). Across states the least fitness stays min_fitness, and the pass is placed right.
-  test::ScratchDir dir;
-  const auto [session, truth] = simulateViews(dir, 240, 180, true, {0}, 6);
   MergeParams params;
   params.min_fitness_without_poses = 0.01;
-  const MergeResult r = mergeSession(session, params);
-  ASSERT_EQ(r.scans.size(), 12u);
-  for (std::size_t i = 6; i < 12; ++i) {
-    EXPECT_EQ(r.scans[i].status, RegistrationStatus::Ok) << i;
-    EXPECT_LT(translationOffTruth(r, truth, i), 0.05) << i;
-  }
+  expectTheOpenPassPlaced(params);
 }
 
 TEST(Merge, TrustedPosesFuseEachFrontStateIntoItsOwnModel) {
