@@ -1,5 +1,5 @@
 // A table top's concave outline follows an L-shaped top where the convex hull would cover the
-// missing corner; its mesh covers exactly the outline's area.
+// missing corner, whatever the order of its points; its mesh covers exactly the outline's area.
 #include <algorithm>
 #include <random>
 
