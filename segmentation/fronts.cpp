@@ -197,33 +197,44 @@ std::vector<bool> dilated(const PlaneImage& im, const std::vector<bool>& flag) {
   return out;
 }
 
+// Whether a cell holds any point near the plane: on it, behind it or standing out of it.
+bool seen(const PlaneImage& im, int c) { return im.front_count[c] + im.behind[c] + im.beyond[c] > 0; }
+
 // Of the cells [s0, s1) x [t0, t1) (inside the image or not), how many hold points on the plane,
-// and how many there are.
-std::pair<int, int> cellsOnPlane(const PlaneImage& im, int s0, int s1, int t0, int t1) {
+// and how many there are (with `seen_only`, of those that hold any point).
+std::pair<int, int> cellsOnPlane(const PlaneImage& im, int s0, int s1, int t0, int t1, bool seen_only = false) {
   int on = 0, total = 0;
   for (int t = t0; t < t1; ++t)
-    for (int s = s0; s < s1; ++s) ++total, on += im.inside(s, t) && im.on[im.index(s, t)] > 0;
+    for (int s = s0; s < s1; ++s) {
+      const bool inside = im.inside(s, t);
+      if (seen_only && !(inside && seen(im, im.index(s, t)))) continue;
+      ++total, on += inside && im.on[im.index(s, t)] > 0;
+    }
   return {on, total};
 }
 
-// The share of the cells in the ring `width` cells wide around `r` that hold points on the plane.
-double onShareAround(const PlaneImage& im, const Region& r, int width) {
+// The share of the cells in the ring `width` cells wide around `r` that hold points on the plane
+// (with `seen_only`, of those that hold any point).
+double onShareAround(const PlaneImage& im, const Region& r, int width, bool seen_only = false) {
   const int s0 = int(r.s0), s1 = int(r.s1), t0 = int(r.t0), t1 = int(r.t1);
-  const auto [outer_on, outer] = cellsOnPlane(im, s0 - width, s1 + width, t0 - width, t1 + width);
-  const auto [inner_on, inner] = cellsOnPlane(im, s0, s1, t0, t1);
+  const auto [outer_on, outer] = cellsOnPlane(im, s0 - width, s1 + width, t0 - width, t1 + width, seen_only);
+  const auto [inner_on, inner] = cellsOnPlane(im, s0, s1, t0, t1, seen_only);
   return outer > inner ? double(outer_on - inner_on) / (outer - inner) : 0;
 }
 
 // The least share, over the four sides of `r`, of the cells in the strip `width` cells wide along
-// that side that hold points on the plane.
+// that side that hold points on the plane, of those that hold any point (where the sensors saw
+// past a handle, its shadow empties the cells beside it; where sampling is sparse, others are
+// empty too). A side with no point at all shows no plane: beside the edge of a panel standing in
+// front of the plane, what the panel hides is empty all along.
 double onShareOnEachSide(const PlaneImage& im, const Region& r, int width) {
   const int s0 = int(r.s0), s1 = int(r.s1), t0 = int(r.t0), t1 = int(r.t1);
   const std::array<std::array<int, 4>, 4> strips = {{{s0 - width, s0, t0, t1}, {s1, s1 + width, t0, t1},
                                                      {s0, s1, t0 - width, t0}, {s0, s1, t1, t1 + width}}};
   double least = 1;
   for (const auto& [a, b, c, d] : strips) {
-    const auto [on, total] = cellsOnPlane(im, a, b, c, d);
-    if (total) least = std::min(least, double(on) / total);
+    const auto [on, total] = cellsOnPlane(im, a, b, c, d, true);
+    least = std::min(least, total ? double(on) / total : 0.0);
   }
   return least;
 }
@@ -422,16 +433,43 @@ bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoin
   return standing.views.empty() || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
 }
 
+// The fewest cells a handle's group may have: five where the cells around hold enough points
+// that nearly every cell of a knob 3 cm across holds the two a cell needs to count; fewer where
+// sampling is sparse (a wall cabinet seen from below, a point or two a cell), in proportion to
+// the chance that a cell holds two points or more (Poisson, at the typical count around). Not
+// where the cells are `noisy` (their noise hides a handle's height): there the pooled cells
+// show a handle, over more cells than its own, and noise alone lifts a few.
+double leastHandleCells(const PlaneImage& im, const Region& r, bool noisy) {
+  constexpr double kDenseCells = 5, kFewest = 3;
+  if (noisy) return kDenseCells;
+  const double typical = typicalOnCountAround(im, r, 4);
+  const double two_or_more = 1 - std::exp(-typical) * (1 + typical);
+  return std::max(kFewest, std::ceil(kDenseCells * two_or_more - 1e-9));
+}
+
+// Whether a handle's core (the region of its proud cells) stands on a front: the plane shows all
+// round it, and on each of its four sides (a handle sits inside its front's edges; the edge of a
+// panel standing in front of the plane, or a patch of one, shows the plane on three sides at
+// most). Both as far as the sampling around it lets cells hold points (`sampled`, the share of
+// cells on the plane 10 cells around; sparse on a wall cabinet seen from below), and on each
+// side as far as the handle's shadow lets the sensors see the plane. The core, not the group:
+// the rim cells around a bar near its front's lower edge reach the edge's ragged row.
+bool standsOnAFront(const PlaneImage& im, const Region& core, const Region& group, double sampled) {
+  return onShareAround(im, core, 2) >= 0.6 * sampled &&
+         onShareOnEachSide(im, core, 2) >= 0.5 * onShareAround(im, group, 10, true);
+}
+
 // Handles: compact groups of cells whose points stand out of the plane on average (robust to
 // noise wider than the handle's height), surrounded by the plane and away from the image's
 // border (a counter's edge or a chair in front is no handle). Out of the local level, a group's
 // cells stand `height` and three local spreads; cells within two of those that stand out less,
 // down to `rim_height` (by as much less as the spread is wide) and two spreads, belong to it too:
 // a knob 3 cm across fills few cells wholly, and the cells it half fills fall short of `height`.
-// Where the cells' noise hides a handle's height (three spreads exceed it), their pooled
-// neighbourhoods are tried too: sparse noisy views show a knob only in the pool. (Elsewhere
-// pools only lift the edges of panels standing out a little; pools along strips, tried for
-// bars one cell wide, also lift the sensor's small clusters of dust in front of a surface.)
+// Where the cells' noise hides a handle's height (three spreads exceed it), or a cell holds one
+// point only (too few for its own mean to count), their pooled neighbourhoods are tried too:
+// sparse noisy views show a knob only in the pool. (Elsewhere pools only lift the edges of
+// panels standing out a little; pools along strips, tried for bars one cell wide, also lift the
+// sensor's small clusters of dust in front of a surface.)
 std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, const FrontParams& p,
                                      const std::vector<std::uint64_t>& views) {
   const double height = p.handle_height, rim_height = p.handle_rim_height;
@@ -441,7 +479,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     const auto at = [&](const Proudness& field) {
       return field.standsOut(c, rim ? std::max(least, height - field.spread(c)) : least, spreads);
     };
-    return at(cells) || (3 * cells.spread(c) > height && at(pooled));
+    return at(cells) || ((3 * cells.spread(c) > height || im.front_count[c] == 1) && at(pooled));
   };
   std::vector<bool> proud(im.on.size(), false), rim(im.on.size(), false);
   for (int c = 0; c < int(proud.size()); ++c) proud[c] = standsOut(c, height, 3, false);
@@ -452,16 +490,17 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
   const double cell = im.cell;
   for (const std::vector<int>& group : handleGroups(im, grown, rim)) {
     const Region r = extentOf(im, group);
-    const bool at_border = r.s0 <= 1 || r.t0 <= 1 || r.s1 >= im.width - 1 || r.t1 >= im.height - 1;
-    if (group.size() < 5 || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5) continue;
+    std::vector<int> proud_cells;
+    std::copy_if(group.begin(), group.end(), std::back_inserter(proud_cells), [&](int c) { return proud[c]; });
+    const Region core = extentOf(im, proud_cells);
+    const bool at_border = core.s0 <= 1 || core.t0 <= 1 || core.s1 >= im.width - 1 || core.t1 >= im.height - 1;
+    const bool noisy = 3 * cells.spread(group.front()) > height;
+    if (double(group.size()) < leastHandleCells(im, r, noisy) || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5)
+      continue;
     // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
-    // And it stands on a front: the plane shows all round it, and on each of its four sides (a
-    // handle sits inside its front's edges; the edge of a panel standing in front of the plane,
-    // or a patch of one, shows the plane on three sides at most). Both as far as the sampling
-    // around it (sparse on a wall cabinet seen from below) lets cells hold points.
     const double sampled = onShareAround(im, r, 10);
     if (group.size() < kHandleSolidity * sampled * r.width() * r.height()) continue;
-    if (onShareAround(im, r, 2) < 0.6 * sampled || onShareOnEachSide(im, r, 2) < 0.5 * sampled) continue;
+    if (!standsOnAFront(im, core, r, sampled)) continue;
     // And it is small: nothing stands farther out in front of it (as a shelf board or a bottle
     // in front of a wall would).
     int near = 0, far = 0;

@@ -265,6 +265,75 @@ TEST(Fronts, KnobsOnARowSeenSparselyShowInPooledCells) {
   expectRowOfKnobbedFronts(frontsOfRow(noisyRowWithKnobs(kRowKnobs, sparse)));
 }
 
+// Two wall-cabinet doors facing -y (0-0.4 and 0.4-0.8 m, seen from 1.45 m up to 1.95 m) as a
+// laser sees them from below and to the left: `returns` a square centimetre at random, 3 mm of
+// noise along the view. Door 0 has a knob 3 cm across near its free edge, door 1 a vertical bar
+// 1.2 cm wide whose foot is 2 cm above the doors' lower edge; both stand 3 cm out and hide the
+// plane behind them (the bar's underside and sides, seen as well, double the returns there; the
+// knob's, where `knob_sides_seen`). With `shadows`, the sensor's view past them hides the plane
+// 2 cm above the knob and 1.8 cm to the right of the bar.
+Cloud wallDoorsSeenSparselyFromBelow(double returns, bool knob_sides_seen, bool shadows) {
+  Cloud cloud;
+  Random random(11, 0);
+  const Eigen::Vector2d knob(0.36, 1.53);
+  const Eigen::AlignedBox2d bar = box(0.434, 1.47, 0.446, 1.59), bar_shadow = box(0.446, 1.47, 0.464, 1.59);
+  const auto onKnob = [&](const Eigen::Vector2d& q) { return (q - knob).norm() < 0.015; };
+  const auto inKnobShadow = [&](const Eigen::Vector2d& q) {
+    return std::abs(q.x() - knob.x()) < 0.015 && q.y() > knob.y() && q.y() < knob.y() + 0.02;
+  };
+  const auto add = [&](const Eigen::Vector2d& q, double out) {
+    Point p;
+    p.x = float(q.x()), p.y = float(-out + 0.003 * random.gaussian()), p.z = float(q.y());
+    p.normal_x = 0, p.normal_y = -1, p.normal_z = 0;
+    cloud.push_back(p);
+  };
+  for (int k = 0; k < int(returns * 80 * 50); ++k) {
+    const Eigen::Vector2d q(0.8 * random.uniform(), 1.45 + 0.5 * random.uniform());
+    if (bar.contains(q) || (knob_sides_seen && onKnob(q))) {
+      add(q, 0.03), add(q, 0.03);
+    } else if (onKnob(q)) {
+      add(q, 0.03);
+    } else if (!shadows || (!inKnobShadow(q) && !bar_shadow.contains(q))) {
+      add(q, 0.0);
+    }
+  }
+  return cloud;
+}
+
+// Door 0's knob near x = 0.36 m and door 1's vertical bar near x = 0.44 m.
+void expectTheWallDoorsHandles(const std::vector<DetectedFront>& fronts) {
+  ASSERT_EQ(fronts.size(), 2u);
+  ASSERT_TRUE(fronts[0].handle.has_value());
+  EXPECT_EQ(fronts[0].handle->kind, "knob");
+  EXPECT_NEAR(fronts[0].handle->position.x(), 0.36, 0.01);
+  ASSERT_TRUE(fronts[1].handle.has_value());
+  EXPECT_TRUE(fronts[1].handle->vertical);
+  EXPECT_NEAR(fronts[1].handle->position.x(), 0.44, 0.01);
+}
+
+TEST(Fronts, HandlesWhoseShadowsHideThePlaneOnOneSidePartWallDoors) {
+  // Two returns a square centimetre. Each handle's shadow empties most cells beside it on one
+  // side: the plane's share there is taken among the cells that hold a point. Taken among all of
+  // them, the knob is no handle and door 0 no front.
+  const std::vector<DetectedFront> fronts = frontsOfRow(wallDoorsSeenSparselyFromBelow(2.0, true, true));
+  ASSERT_NO_FATAL_FAILURE(expectRectangles(fronts, {{0.0, 1.45, 0.4, 1.95}, {0.4, 1.45, 0.8, 1.95}}));
+  expectTheWallDoorsHandles(fronts);
+}
+
+TEST(Fronts, AKnobWhoseCellsHoldAPointOrTwoShowsInPooledCells) {
+  // 1.25 returns a square centimetre, the knob's face only: a third of its cells hold one point,
+  // too few for a cell's own mean, and under two-thirds the two a cell needs. Its cells with one
+  // point show it in their pooled neighbourhoods; without them the knob is no handle and door 0
+  // no front. (The doors' tops,
+  // this sparse, are not asserted: the layout's columns are.)
+  const std::vector<DetectedFront> fronts = frontsOfRow(wallDoorsSeenSparselyFromBelow(1.25, false, false));
+  ASSERT_NO_FATAL_FAILURE(expectTheWallDoorsHandles(fronts));
+  for (std::size_t k = 0; k < fronts.size(); ++k) {
+    EXPECT_NEAR(fronts[k].corners[0].x(), 0.4 * double(k), 0.02) << k;
+    EXPECT_NEAR(fronts[k].corners[1].x(), 0.4 * double(k + 1), 0.02) << k;
+  }
+}
+
 struct SimulatedModel {
   nlohmann::json truth;
   MergeResult merged;
