@@ -421,14 +421,15 @@ StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const st
 }
 
 // Whether the standing points of a group spanning `r` are a handle's face, seen whole: as many
-// as the plane's typical cell around it holds over `min_handle_area` (noise's tail stands out in
-// a few points), standing no farther out than `handle_standoff` (their median; what stands
-// farther is another panel in front), and, where the scans are known, from most of the scans
-// that saw the plane around it (dust, a reflection or something that moved stands in front of a
-// front in one scan of several).
-bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, const FrontParams& p) {
+// as the plane's typical cell around it (`typical` points) holds over `min_handle_area` (noise's
+// tail stands out in a few points), standing no farther out than `handle_standoff` (their
+// median; what stands farther is another panel in front), and, where the scans are known, from
+// most of the scans that saw the plane around it (dust, a reflection or something that moved
+// stands in front of a front in one scan of several).
+bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, double typical,
+                       const FrontParams& p) {
   const double n = double(standing.offsets.size());
-  const double least = p.min_handle_area / (im.cell * im.cell) * typicalOnCountAround(im, r, 4);
+  const double least = p.min_handle_area / (im.cell * im.cell) * typical;
   if (n == 0 || n < least || median(standing.offsets) > p.handle_standoff) return false;
   return standing.views.empty() || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
 }
@@ -436,13 +437,12 @@ bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoin
 // The fewest cells a handle's group may have: five where the cells around hold enough points
 // that nearly every cell of a knob 3 cm across holds the two a cell needs to count; fewer where
 // sampling is sparse (a wall cabinet seen from below, a point or two a cell), in proportion to
-// the chance that a cell holds two points or more (Poisson, at the typical count around). Not
+// the chance that a cell holds two points or more (Poisson, at the `typical` count around). Not
 // where the cells are `noisy` (their noise hides a handle's height): there the pooled cells
 // show a handle, over more cells than its own, and noise alone lifts a few.
-double leastHandleCells(const PlaneImage& im, const Region& r, bool noisy) {
+double leastHandleCells(double typical, bool noisy) {
   constexpr double kDenseCells = 5, kFewest = 3;
   if (noisy) return kDenseCells;
-  const double typical = typicalOnCountAround(im, r, 4);
   const double two_or_more = 1 - std::exp(-typical) * (1 + typical);
   return std::max(kFewest, std::ceil(kDenseCells * two_or_more - 1e-9));
 }
@@ -494,8 +494,9 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     std::copy_if(group.begin(), group.end(), std::back_inserter(proud_cells), [&](int c) { return proud[c]; });
     const Region core = extentOf(im, proud_cells);
     const bool at_border = core.s0 <= 1 || core.t0 <= 1 || core.s1 >= im.width - 1 || core.t1 >= im.height - 1;
+    const double typical = typicalOnCountAround(im, r, 4);  // points a cell on the plane around holds
     const bool noisy = 3 * cells.spread(group.front()) > height;
-    if (double(group.size()) < leastHandleCells(im, r, noisy) || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5)
+    if (double(group.size()) < leastHandleCells(typical, noisy) || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5)
       continue;
     // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
     const double sampled = onShareAround(im, r, 10);
@@ -507,7 +508,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     for (int c : group) near += im.front_count[c], far += im.beyond[c];
     if (far > kFarShare * near) continue;
     const StandingPoints standing = standingPoints(im, cloud, group, height, views);
-    if (!showsAHandlesFace(im, r, standing, p)) continue;
+    if (!showsAHandlesFace(im, r, standing, typical, p)) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);
