@@ -475,11 +475,12 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
   const double height = p.handle_height, rim_height = p.handle_rim_height;
   constexpr double kHandleSolidity = 0.15, kFarShare = 0.2;
   const Proudness cells(im, cellOffsets(im)), pooled(im, pooledOffsets(im));
+  const auto noisy = [&](int c) { return 3 * cells.spread(c) > height; };  // the cells' noise hides a handle's height
   const auto standsOut = [&](int c, double least, double spreads, bool rim) {
     const auto at = [&](const Proudness& field) {
       return field.standsOut(c, rim ? std::max(least, height - field.spread(c)) : least, spreads);
     };
-    return at(cells) || ((3 * cells.spread(c) > height || im.front_count[c] == 1) && at(pooled));
+    return at(cells) || ((noisy(c) || im.front_count[c] == 1) && at(pooled));
   };
   std::vector<bool> proud(im.on.size(), false), rim(im.on.size(), false);
   for (int c = 0; c < int(proud.size()); ++c) proud[c] = standsOut(c, height, 3, false);
@@ -495,8 +496,7 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     const Region core = extentOf(im, proud_cells);
     const bool at_border = core.s0 <= 1 || core.t0 <= 1 || core.s1 >= im.width - 1 || core.t1 >= im.height - 1;
     const double typical = typicalOnCountAround(im, r, 4);  // points a cell on the plane around holds
-    const bool noisy = 3 * cells.spread(group.front()) > height;
-    if (double(group.size()) < leastHandleCells(typical, noisy) || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5)
+    if (double(group.size()) < leastHandleCells(typical, noisy(group.front())) || at_border || r.width() * cell > 0.5 || r.height() * cell > 0.5)
       continue;
     // A handle is solid: its proud cells fill a good part of its extent, where noise spreads thin.
     const double sampled = onShareAround(im, r, 10);
