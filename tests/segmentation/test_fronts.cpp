@@ -38,16 +38,19 @@ TEST(LineSegments, TheBorderOfARectangleAndASparseGapGiveTwoPerpendicularFamilie
   }
 }
 
+// A point of a row facing -y, its normal towards the sensors.
+Point facingMinusY(double x, double y, double z) {
+  Point q;
+  q.x = float(x), q.y = float(y), q.z = float(z);
+  q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
+  return q;
+}
+
 // A row of fronts facing -y whose gaps no sensor saw: only the handles (bars 3 cm proud, hiding
 // the plane behind them) tell where one front ends and the next begins. The row is `width` long.
 Cloud frontRowWithHandles(const std::vector<Eigen::AlignedBox2d>& handles, double width = 1.2) {
   Cloud cloud;
-  const auto add = [&](double x, double y, double z) {
-    Point q;
-    q.x = float(x), q.y = float(y), q.z = float(z);
-    q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
-    cloud.push_back(q);
-  };
+  const auto add = [&](double x, double y, double z) { cloud.push_back(facingMinusY(x, y, z)); };
   const auto onHandle = [&](double x, double z) {
     return std::any_of(handles.begin(), handles.end(), [&](const auto& h) { return h.contains(Eigen::Vector2d(x, z)); });
   };
@@ -165,10 +168,7 @@ TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
   for (double x = -0.015; x <= 0.015; x += 0.0025)  // as dense as that scan's returns there
     for (double z = -0.015; z <= 0.015; z += 0.0025) {
       if (x * x + z * z > 0.015 * 0.015) continue;
-      Point q;
-      q.x = float(0.20 + x), q.y = -0.03f, q.z = float(0.30 + z);
-      q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
-      cloud.push_back(q);
+      cloud.push_back(facingMinusY(0.20 + x, -0.03, 0.30 + z));
       views.push_back(1);
     }
   const std::vector<DetectedFront> fronts = frontsOfRow(cloud, views);
@@ -220,12 +220,7 @@ struct CameraRow {
 Cloud noisyRowWithKnobs(const std::vector<Eigen::Vector2d>& knobs, const CameraRow& row = {}) {
   Cloud cloud;
   Random random(7, 0);
-  const auto add = [&](double x, double y, double z) {
-    Point q;
-    q.x = float(x), q.y = float(y + 0.008 * random.gaussian()), q.z = float(z);
-    q.normal_x = 0, q.normal_y = -1, q.normal_z = 0;
-    cloud.push_back(q);
-  };
+  const auto add = [&](double x, double y, double z) { cloud.push_back(facingMinusY(x, y + 0.008 * random.gaussian(), z)); };
   const auto onKnob = [&](double x, double z) {
     return std::any_of(knobs.begin(), knobs.end(), [&](const auto& k) { return (Eigen::Vector2d(x, z) - k).norm() < row.knob_radius; });
   };
@@ -282,10 +277,7 @@ Cloud wallDoorsSeenSparselyFromBelow(double returns, bool knob_sides_seen, bool 
     return std::abs(q.x() - knob.x()) < 0.015 && q.y() > knob.y() && q.y() < knob.y() + 0.02;
   };
   const auto add = [&](const Eigen::Vector2d& q, double out) {
-    Point p;
-    p.x = float(q.x()), p.y = float(-out + 0.003 * random.gaussian()), p.z = float(q.y());
-    p.normal_x = 0, p.normal_y = -1, p.normal_z = 0;
-    cloud.push_back(p);
+    cloud.push_back(facingMinusY(q.x(), -out + 0.003 * random.gaussian(), q.y()));
   };
   for (int k = 0; k < int(returns * 80 * 50); ++k) {
     const Eigen::Vector2d q(0.8 * random.uniform(), 1.45 + 0.5 * random.uniform());
