@@ -134,6 +134,7 @@ int train(TrainOptions& o) {
   model.features = o.features;
   model.classifier = std::move(whole.classifier);
   model.round_classes = roundClasses(meshes, o.sampling.normalisation);
+  model.class_heights = classHeights(meshes, o.sampling.normalisation);
   model.training = {{"meshes", meshes.size()}, {"samples", set.features.size()}, {"classes", set.classes},
                     {"directories", o.dirs}, {"classifier", model.classifier->trainingReport()},
                     {"cross_validation_over_meshes", whole.confusion.toJson()}};

@@ -19,11 +19,27 @@ std::vector<std::string> roundClassesFromJson(const nlohmann::json& j, const std
   for (const auto& c : round) out.push_back(c.get<std::string>());
   return out;
 }
+
+std::map<std::string, std::vector<double>> classHeightsFromJson(const nlohmann::json& j, const std::string& path) {
+  std::map<std::string, std::vector<double>> out;
+  if (!j.contains("class_heights")) return out;
+  const nlohmann::json& heights = j["class_heights"];
+  const auto positive = [](const nlohmann::json& h) { return h.is_number() && h.get<double>() > 0; };
+  const auto heightList = [&](const nlohmann::json& l) { return l.is_array() && std::all_of(l.begin(), l.end(), positive); };
+  if (!heights.is_object() || !std::all_of(heights.begin(), heights.end(), heightList))
+    throw InputError(path, "class_heights is not a list of positive heights per class");
+  for (const auto& [cls, list] : heights.items()) {
+    std::vector<double>& h = out[cls] = list.get<std::vector<double>>();
+    std::sort(h.begin(), h.end());
+  }
+  return out;
+}
 }  // namespace
 
 void writeObjectModel(const std::string& path, const ObjectModel& model) {
   nlohmann::json j = {{"format", kFormat}, {"features", toJson(model.features)}, {"classifier", model.classifier->toJson()},
-                      {"round_classes", model.round_classes}, {"training", model.training}};
+                      {"round_classes", model.round_classes}, {"class_heights", model.class_heights},
+                      {"training", model.training}};
   if (model.top_out_of_view_classifier) j["top_out_of_view_classifier"] = model.top_out_of_view_classifier->toJson();
   writeFileAtomically(path, [&](std::ostream& out) { out << j.dump() << '\n'; });
 }
@@ -41,6 +57,7 @@ ObjectModel readObjectModel(const std::string& path) {
       throw InputError(path, "top_out_of_view_classifier has other classes than classifier");
   }
   m.round_classes = roundClassesFromJson(j, path);
+  m.class_heights = classHeightsFromJson(j, path);
   m.training = j.value("training", nlohmann::json::object());
   return m;
 }
@@ -54,6 +71,16 @@ Ranking classifyPoints(const ObjectModel& model, const Cloud& points, const Obje
   for (std::size_t k = 0; k < p.size(); ++k) r.classes.push_back({classes[k], p[k]});
   std::stable_sort(r.classes.begin(), r.classes.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
   return r;
+}
+
+std::optional<double> likelyHeight(const ObjectModel& model, const std::string& cls, double seen) {
+  const auto heights = model.class_heights.find(cls);
+  if (heights == model.class_heights.end()) return std::nullopt;
+  const std::vector<double>& h = heights->second;
+  const auto taller = std::upper_bound(h.begin(), h.end(), seen);
+  if (taller == h.end()) return std::nullopt;
+  const std::size_t n = std::size_t(h.end() - taller);
+  return (taller[(n - 1) / 2] + taller[n / 2]) / 2;
 }
 
 }  // namespace kitchenmap

@@ -2,6 +2,7 @@
 // The classifier model file: everything needed to classify - format version, class names, the
 // feature parameters, the feature scaling and the learnt classifier - plus how it was trained.
 // JSON, written atomically.
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +25,9 @@ struct ObjectModel {
   // Classes whose training meshes are mostly round (training.h): their objects' axes are found
   // from the side seen. Empty in models written before they were recorded.
   std::vector<std::string> round_classes;
+  // Each class's training mesh heights, metres, ascending: how tall an object may be whose top no
+  // sensor saw (likelyHeight). Empty in models written before they were recorded.
+  std::map<std::string, std::vector<double>> class_heights;
   nlohmann::json training = nlohmann::json::object();  // meshes, samples, figures, confusion matrix
 };
 
@@ -45,5 +49,10 @@ struct ObjectSighting {
 
 // The classes for an object's points, most probable first.
 Ranking classifyPoints(const ObjectModel& model, const Cloud& points, const ObjectSighting& sighting = {});
+
+// How tall an object of class `cls` likely is of which `seen` metres were seen, its top out of
+// view: the median height of the class's training meshes taller than that. Nothing when the
+// model has no heights for the class or none is taller: the part seen is then the best guess.
+std::optional<double> likelyHeight(const ObjectModel& model, const std::string& cls, double seen);
 
 }  // namespace kitchenmap

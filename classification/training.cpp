@@ -116,4 +116,12 @@ std::vector<std::string> roundClasses(const std::vector<MeshFile>& meshes, const
   return out;
 }
 
+std::map<std::string, std::vector<double>> classHeights(const std::vector<MeshFile>& meshes,
+                                                        const sim::MeshNormalisation& normalisation) {
+  std::map<std::string, std::vector<double>> heights;
+  for (const MeshFile& m : meshes) heights[m.cls].push_back(sim::bounds(sim::readMeshStanding(m.path, normalisation)).sizes().z());
+  for (auto& [cls, h] : heights) std::sort(h.begin(), h.end());
+  return heights;
+}
+
 }  // namespace kitchenmap

@@ -4,6 +4,7 @@
 // viewpoints above the horizon, at several noise levels, and each sample's features computed as
 // for a real scan's object.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,9 @@ bool isRoundMesh(const sim::TriangleMesh& mesh, const RoundOutlineParams& params
 
 // The classes of which more than half the meshes are round, sorted.
 std::vector<std::string> roundClasses(const std::vector<MeshFile>& meshes, const sim::MeshNormalisation& normalisation);
+
+// Each class's mesh heights standing upright, metres, ascending (ObjectModel::class_heights).
+std::map<std::string, std::vector<double>> classHeights(const std::vector<MeshFile>& meshes,
+                                                        const sim::MeshNormalisation& normalisation);
 
 }  // namespace kitchenmap

@@ -128,6 +128,20 @@ void placeRoundObject(const MapResult& r, const MapParams& params, ObjectCandida
   o.bbox = extent.bbox;
 }
 
+// An object whose top no sensor saw reaches as high as its class's objects likely do
+// (likelyHeight), not only as high as seen: a bottle on a counter whose neck lay above a camera's
+// view would otherwise have its centre half the unseen part's length low.
+void raiseCutOffTop(const Cloud& model_cloud, const Eigen::Vector4d& plane, const ObjectModel& model, const std::string& cls,
+                    ObjectCandidate& o) {
+  const Eigen::Vector3d up = plane.head<3>();
+  double seen = 0;
+  for (std::uint32_t i : o.points) seen = std::max(seen, up.dot(model_cloud[i].getVector3fMap().cast<double>()) + plane[3]);
+  const std::optional<double> height = likelyHeight(model, cls, seen);
+  if (!height) return;
+  o.centroid += up * (*height - seen) / 2;
+  o.bbox.extend(o.bbox.max() + up * (*height - seen));
+}
+
 void classifyObjects(MapResult& r, const MapParams& params) {
   if (params.object_model.empty()) return;
   const ObjectModel model = readObjectModel(params.object_model);
@@ -139,7 +153,9 @@ void classifyObjects(MapResult& r, const MapParams& params) {
     if (std::abs(plane.z()) > 0.9) sighting.support_z = -(plane.x() * o.centroid.x() + plane.y() * o.centroid.y() + plane[3]) / plane.z();
     sighting.top_out_of_view = o.top_out_of_view;
     r.object_classes.push_back(classifyPoints(model, pointsOf(r.merged.model.cloud, o), sighting));
-    if (std::find(round.begin(), round.end(), r.object_classes.back().best()) != round.end()) placeRoundObject(r, params, o);
+    const std::string& cls = r.object_classes.back().best();
+    if (std::find(round.begin(), round.end(), cls) != round.end()) placeRoundObject(r, params, o);
+    if (o.top_out_of_view) raiseCutOffTop(r.merged.model.cloud, plane, model, cls, o);
   }
 }
 
@@ -237,8 +253,9 @@ std::string reportOf(const MapResult& r) {
   for (std::size_t k = 0; k < r.environment.objects.size(); ++k)
     if (r.environment.objects[k].top_out_of_view) cut_off.push_back(map["objects"].at(k).value("id", ""));
   if (!cut_off.empty()) {
-    md << "\n- objects whose top no sensor saw (their height is a lower bound; classified by the model's classifier for "
-          "views cut off at the top, where it has one):";
+    md << "\n- objects whose top no sensor saw (classified by the model's classifier for views cut off at the top, where "
+          "it has one; as tall as the class's training meshes taller than the part seen, by their median, where it has "
+          "their heights, else a lower bound):";
     for (const std::string& id : cut_off) md << ' ' << id;
   }
   md << "\n\n## Scans\n\n| scan | state | status | fitness | rmse (mm) |\n|---|---|---|---|---|\n";

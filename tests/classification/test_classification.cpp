@@ -253,9 +253,11 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   model.classifier = makeSvmClassifier(svm);
   model.classifier->train(set);
   model.round_classes = roundClasses(findTrainingMeshes({dir.path()}), sampling.normalisation);
+  model.class_heights = classHeights(findTrainingMeshes({dir.path()}), sampling.normalisation);
   writeObjectModel(dir.file("model.json"), model);
   const ObjectModel loaded = readObjectModel(dir.file("model.json"));
   EXPECT_EQ(loaded.round_classes, model.round_classes);
+  EXPECT_EQ(loaded.class_heights, model.class_heights);
   // Unseen shapes, seen from one side.
   for (const char* cls : {"plate", "bottle"}) {
     Random random(1234, cls[0]);
@@ -271,6 +273,33 @@ TEST(Training, ASmallSvmTellsPlatesFromBottlesAndSurvivesItsModelFile) {
   text.replace(text.find("\"round_classes\":["), 17, "\"round_classes\":7,\"unused\":[");
   test::writeText(dir.file("bad.json"), text);
   EXPECT_THROW(readObjectModel(dir.file("bad.json")), InputError);
+  nlohmann::json negative = nlohmann::json::parse(test::readText(dir.file("model.json")));
+  negative["class_heights"]["plate"] = {0.02, -0.01};
+  test::writeText(dir.file("negative.json"), negative.dump());
+  EXPECT_THROW(readObjectModel(dir.file("negative.json")), InputError);
+}
+
+// The heights recorded are the meshes' own, standing; an object whose top was out of view is
+// taken as tall as the median of the class's meshes taller than its part seen.
+TEST(Training, AnObjectSeenCutOffIsAsTallAsTheMedianOfItsClassTallerThanSeen) {
+  test::ScratchDir dir;
+  writeMeshes(dir, {"bottle"}, 3, 5);
+  const std::vector<MeshFile> meshes = findTrainingMeshes({dir.path()});
+  const auto heights = classHeights(meshes, sim::MeshNormalisation{});
+  ASSERT_EQ(heights.size(), 1u);
+  std::vector<double> expected;
+  for (const MeshFile& m : meshes) expected.push_back(sim::bounds(sim::readMesh(m.path)).sizes().z());
+  std::sort(expected.begin(), expected.end());
+  ASSERT_EQ(heights.at("bottle").size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(heights.at("bottle")[k], expected[k], 1e-9);
+
+  ObjectModel model;
+  model.class_heights = {{"bottle", {0.10, 0.20, 0.30, 0.40}}};
+  EXPECT_DOUBLE_EQ(*likelyHeight(model, "bottle", 0.05), 0.25);
+  EXPECT_DOUBLE_EQ(*likelyHeight(model, "bottle", 0.15), 0.30);
+  EXPECT_DOUBLE_EQ(*likelyHeight(model, "bottle", 0.35), 0.40);
+  EXPECT_FALSE(likelyHeight(model, "bottle", 0.40));  // as tall as the tallest: the part seen is all
+  EXPECT_FALSE(likelyHeight(model, "plate", 0.01));   // no heights for the class
 }
 
 // A view whose upper edge cuts a tall can off keeps its lower part.
