@@ -21,6 +21,12 @@ void addEnvironmentOptions(CLI::App& sub, EnvironmentParams& e) {
   sub.add_option("--handle-tolerance", e.fronts.handle_tolerance, "How far a handle may miss a drawer's middle or a door's inset (m)")->capture_default_str()->group(g);
   sub.add_option("--cluster-distance", e.objects.cluster_distance, "Object points closer than this cluster together (m)")->capture_default_str()->group(g);
   sub.add_option("--max-object-height", e.objects.max_height, "Highest object point above its table (m)")->capture_default_str()->group(g);
+  sub.add_option("--edge-margin", e.objects.edge_margin, "How far beyond a table's outline objects may stand (m)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
+  sub.add_option("--unseen-edge-margin", e.objects.unseen_edge_margin,
+                 "Where the sensors are known: how far beyond a table's outline objects may stand where the table's plane "
+                 "under them lay out of every view (m)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber)->group(g);
   sub.add_option("--top-probe-height", e.objects.top_probe_height,
                  "Where the sensors are known: an object whose space this high above its highest points lay out of every view "
                  "is classified as cut off at the top (m)")

@@ -33,9 +33,10 @@ double noiseHeight(const Cloud& cloud, const SupportSurface& surface, const Obje
 
 // The points that may stand on a surface: above where objects begin, up to max_height, over its
 // outline or up to edge_margin beyond it (a sensor looking across a table often misses its front
-// strip, and so what stands there lies beyond the outline of the top it saw). Beyond the outline
-// it also keeps, flattened onto the surface, the points below it, with which whatever rises past
-// the edge (a chair's back) continues downwards.
+// strip, and so what stands there lies beyond the outline of the top it saw), or, where the
+// sensors are known, up to unseen_edge_margin beyond it where the plane under the point lay out
+// of every view. Beyond the outline it also keeps, flattened onto the surface, the points below
+// it, with which whatever rises past the edge (a chair's back) continues downwards.
 struct StandingSpace {
   Cloud above;
   std::vector<std::uint32_t> origin;
@@ -46,9 +47,13 @@ struct StandingSpace {
 };
 
 StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, const FlatBand& band, const ObjectParams& params,
-                            const std::vector<char>& taken) {
+                            const std::vector<char>& taken, const LineOfSight* sight) {
   const Eigen::Vector3d up = surface.plane.head<3>();
   const double min_height = band.object_height;
+  const double margin = sight ? std::max(params.edge_margin, params.unseen_edge_margin) : params.edge_margin;
+  const auto standsBeyond = [&](const Eigen::Vector3d& on_plane, double outside) {
+    return outside <= params.edge_margin || sight->sightOf(on_plane) == LineOfSight::Sight::OutOfView;
+  };
   StandingSpace space{{}, {}, {}, {}, {}, LowPoints(surface, band, params)};
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!taken.empty() && taken[i]) continue;
@@ -56,14 +61,14 @@ StandingSpace standingSpace(const Cloud& cloud, const SupportSurface& surface, c
     const double h = heightAbove(surface, p);
     if (h > params.max_height || h < -params.under_depth) continue;
     const double outside = distanceOutsideOutline(surface.polygon, up, p);
-    if (outside > params.edge_margin + params.cluster_distance) continue;
+    if (outside > margin + params.cluster_distance) continue;
     if (outside == 0) space.low.offer(cloud[i], i, h);
     if (h < -min_height && outside > 0) {
       Point flat = cloud[i];
       flat.getVector3fMap() = (p - h * up).cast<float>();
       space.under.push_back(flat);
     }
-    if (h <= min_height || outside > params.edge_margin) continue;
+    if (h <= min_height || outside > margin || !standsBeyond(p - h * up, outside)) continue;
     space.above.push_back(cloud[i]);
     space.origin.push_back(i);
     space.height.push_back(h);
@@ -209,7 +214,7 @@ std::vector<ObjectCandidate> findObjectsOn(const Cloud& cloud, const std::vector
     const double noise_height = noiseHeight(cloud, surfaces[s], params);
     const double min_height = std::clamp(noise_height, params.lowest_min_height, params.min_height);
     const FlatBand band{noise_height, min_height};
-    StandingSpace space = standingSpace(cloud, surfaces[s], band, params, taken);
+    StandingSpace space = standingSpace(cloud, surfaces[s], band, params, taken, sensors());
     space.low.settle(params, threads);
     const std::unique_ptr<KnnIndex> under = space.under.empty() ? nullptr : std::make_unique<KnnIndex>(space.under, threads);
     std::vector<ObjectCandidate> on_surface;

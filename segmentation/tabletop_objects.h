@@ -39,6 +39,11 @@ struct ObjectParams {
   double edge_margin = 0.10;
   double under_depth = 0.30;
   double edge_contact_distance = 0.10;
+  // Where the sensors are known, objects may stand this far beyond the outline (metres) where
+  // the surface's plane under them lay out of every view: a camera close in front of a table and
+  // pitched down misses a strip of it 30 cm deep. Beyond a counter's back edge the plane runs
+  // into the wall, which the sensors saw in front of it: that is not out of view.
+  double unseen_edge_margin = 0.35;
   double flat_top_angle = 25;      // degrees off up: the top of a flat object (flat_objects.h)
   // Metres: where the surface's noise swamps flat objects, heights are averaged over this radius
   // (0: off), and a flat object must stand at least smoothed_flat_min_height out: averaging

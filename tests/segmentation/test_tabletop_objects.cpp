@@ -284,6 +284,29 @@ TEST(TabletopObjects, ABottleWhoseFootIsOutOfViewStandsABoardSeenThroughBelowFlo
   EXPECT_TRUE(board.objects.empty());
 }
 
+// A sensor in front of a table, pitched down, misses a strip of it 45 cm deep, and sees a bottle
+// standing 20 cm in front of what it saw of the table only from its middle up. Told where
+// the sensor was, the object stage knows the table under the bottle lay out of view, and the
+// bottle stands there. A box as far beyond the back edge, where the sensor saw the space under
+// it, stands on nothing.
+TEST(TabletopObjects, ABottleOnTheStripOfTheTableOutOfViewStandsABoxBeyondItsBackEdgeDoesNot) {
+  Random random(22, 0);
+  ViewOptions strip;
+  strip.outline_front = 0.15;
+  const Eigen::Vector3d target(0, 0, 0.8), edge(0, strip.outline_front, 0.75);
+  strip.lowest_row = int(std::acos((target - strip.eye).normalized().dot((edge - strip.eye).normalized())) / 0.0012);
+  const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> scene = {
+      {sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}, {sim::makeBox({0.1, 0.1, 0.2}), {-0.1, 0.55, 0.85}}};
+  const TableView unknown = viewOfTable(scene, random, strip);
+  EXPECT_TRUE(unknown.objects.empty());  // both beyond the 10 cm margin
+  strip.sensor_known = true;
+  const TableView known = viewOfTable(scene, random, strip);
+  ASSERT_EQ(known.objects.size(), 1u);
+  EXPECT_NEAR(known.objects[0].centroid.y(), -0.05, 0.01);
+  EXPECT_NEAR(known.objects[0].centroid.z(), 0.75 + 0.14, 0.01);
+  for (std::uint32_t i : known.objects[0].points) ASSERT_EQ(known.part[i], 1);
+}
+
 // A bottle whose top lies above the sensor's field of view may be taller than seen; one seen
 // whole, with the wall behind it seen above it, or seen by a sensor not known, is not marked.
 TEST(TabletopObjects, ABottleWhoseTopIsOutOfViewIsMarkedSo) {
