@@ -316,8 +316,7 @@ TEST(Fronts, AKnobWhoseCellsHoldAPointOrTwoShowsInPooledCells) {
   // 1.25 returns a square centimetre, the knob's face only: a third of its cells hold one point,
   // too few for a cell's own mean, and under two-thirds the two a cell needs. Its cells with one
   // point show it in their pooled neighbourhoods; without them the knob is no handle and door 0
-  // no front. (The doors' tops,
-  // this sparse, are not asserted: the layout's columns are.)
+  // no front. (The doors' tops, this sparse, are not asserted: the layout's columns are.)
   const std::vector<DetectedFront> fronts = frontsOfRow(wallDoorsSeenSparselyFromBelow(1.25, false, false));
   ASSERT_NO_FATAL_FAILURE(expectTheWallDoorsHandles(fronts));
   for (std::size_t k = 0; k < fronts.size(); ++k) {

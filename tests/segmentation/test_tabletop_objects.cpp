@@ -39,6 +39,15 @@ struct ViewOptions {
   bool back_wall = false;       // a wall stands 0.5 m behind the table
 };
 
+// The point the sensor looks at, and the radians between its rays.
+const Eigen::Vector3d kViewTarget(0, 0, 0.8);
+constexpr double kRayAngle = 0.0012;
+
+// How many rays from the middle of the view of a sensor at `eye` the ray through `p` is.
+int raysFromMiddle(const Eigen::Vector3d& eye, const Eigen::Vector3d& p) {
+  return int(std::acos((kViewTarget - eye).normalized().dot((p - eye).normalized())) / kRayAngle);
+}
+
 // A 60 x 60 cm table top at 0.75 m under the given objects, seen as `options` say, and the
 // objects found on it.
 TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>>& objects, Random& random,
@@ -48,15 +57,14 @@ TableView viewOfTable(const std::vector<std::pair<sim::TriangleMesh, Eigen::Vect
   if (options.back_wall) scene.append(sim::makeBox({3.0, 0.1, 3.0}), Eigen::Isometry3d(Eigen::Translation3d(0, 0.85, 1.5)), -1);
   for (std::size_t k = 0; k < objects.size(); ++k)
     scene.append(objects[k].first, Eigen::Isometry3d(Eigen::Translation3d(objects[k].second)), int(k) + 1);
-  const Eigen::Vector3d eye = options.eye, target(0, 0, 0.8);
-  const Eigen::Vector3d forward = (target - eye).normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(),
+  const Eigen::Vector3d eye = options.eye;
+  const Eigen::Vector3d forward = (kViewTarget - eye).normalized(), right = forward.cross(Eigen::Vector3d::UnitZ()).normalized(),
                         down = forward.cross(right);
-  const double angle = 0.0012;  // radians between rays
   const sim::Raycaster caster(scene);
   TableView view;
   for (int j = options.highest_row; j <= options.lowest_row; j += options.ray_stride)
     for (int i = -350; i <= 350; i += options.ray_stride) {
-      const Eigen::Vector3d ray = (forward + right * (i * angle) + down * (j * angle)).normalized();
+      const Eigen::Vector3d ray = (forward + right * (i * kRayAngle) + down * (j * kRayAngle)).normalized();
       const auto hit = caster.cast(eye, ray, 3.0);
       if (!hit) continue;
       Point q;
@@ -268,9 +276,7 @@ TEST(TabletopObjects, ABottleWhoseFootIsOutOfViewStandsABoardSeenThroughBelowFlo
   ViewOptions cut;
   cut.eye = Eigen::Vector3d(0, -0.45, 1.6);
   cut.outline_front = 0.02;
-  const Eigen::Vector3d target(0, 0, 0.8), edge(0, cut.outline_front, 0.75);
-  const double below_middle = std::acos((target - cut.eye).normalized().dot((edge - cut.eye).normalized()));
-  cut.lowest_row = int(below_middle / 0.0012);
+  cut.lowest_row = raysFromMiddle(cut.eye, Eigen::Vector3d(0, cut.outline_front, 0.75));
   const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> bottle = {{sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}};
   const TableView unknown = viewOfTable(bottle, random, cut);
   EXPECT_TRUE(unknown.objects.empty());
@@ -293,8 +299,7 @@ TEST(TabletopObjects, ABottleOnTheStripOfTheTableOutOfViewStandsABoxBeyondItsBac
   Random random(22, 0);
   ViewOptions strip;
   strip.outline_front = 0.15;
-  const Eigen::Vector3d target(0, 0, 0.8), edge(0, strip.outline_front, 0.75);
-  strip.lowest_row = int(std::acos((target - strip.eye).normalized().dot((edge - strip.eye).normalized())) / 0.0012);
+  strip.lowest_row = raysFromMiddle(strip.eye, Eigen::Vector3d(0, strip.outline_front, 0.75));
   const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> scene = {
       {sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}, {sim::makeBox({0.1, 0.1, 0.2}), {-0.1, 0.55, 0.85}}};
   const TableView unknown = viewOfTable(scene, random, strip);
@@ -314,10 +319,8 @@ TEST(TabletopObjects, ABottleWhoseTopIsOutOfViewIsMarkedSo) {
   ViewOptions whole;
   whole.sensor_known = true;
   whole.back_wall = true;
-  const Eigen::Vector3d target(0, 0, 0.8), bottle_middle(0.1, -0.05, 0.75 + 0.14);
-  const double above_middle = std::acos((target - whole.eye).normalized().dot((bottle_middle - whole.eye).normalized()));
   ViewOptions cut = whole;
-  cut.highest_row = -int(above_middle / 0.0012);
+  cut.highest_row = -raysFromMiddle(whole.eye, Eigen::Vector3d(0.1, -0.05, 0.75 + 0.14));
   const std::vector<std::pair<sim::TriangleMesh, Eigen::Vector3d>> bottle = {{sim::makeCylinder(0.03, 0.28), {0.1, -0.05, 0.75}}};
   for (const auto& [options, out_of_view] : {std::pair{whole, false}, std::pair{cut, true}}) {
     const TableView view = viewOfTable(bottle, random, options);
