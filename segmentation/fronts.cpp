@@ -420,31 +420,50 @@ StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const st
   return standing;
 }
 
-// Whether the standing points of a group spanning `r` are a handle's face, seen whole: as many
-// as the plane's typical cell around it (`typical` points) holds over `min_handle_area` (noise's
-// tail stands out in a few points), standing no farther out than `handle_standoff` (their
-// median; what stands farther is another panel in front), and, where the scans are known, from
-// most of the scans that saw the plane around it (dust, a reflection or something that moved
-// stands in front of a front in one scan of several).
-bool showsAHandlesFace(const PlaneImage& im, const Region& r, const StandingPoints& standing, double typical,
-                       const FrontParams& p) {
+// Whether the standing points of a group spanning `r` are a handle's face, seen whole: as many as
+// the plane's typical cell around it (`typical` points) holds over `min_handle_area` (noise's tail
+// stands out in a few points), standing no farther out than `handle_standoff` (their median; what
+// stands farther is another panel in front), and, where the scans are known, from most of the
+// scans that saw the plane around it (dust, a reflection or something that moved stands in front
+// of a front in one scan of several). A group `smaller_than_a_knob` must also stand out in more
+// than one scan's worth of points wherever more than one scan saw the plane around: with two
+// scans around, one scan's cluster of dust and the other's noise beside it pass for half.
+bool showsAHandlesFace(const PlaneImage& im, const Region& r, bool smaller_than_a_knob, const StandingPoints& standing,
+                       double typical, const FrontParams& p) {
+  constexpr double kMoreThanOneScan = 1.5;
   const double n = double(standing.offsets.size());
   const double least = p.min_handle_area / (im.cell * im.cell) * typical;
   if (n == 0 || n < least || median(standing.offsets) > p.handle_standoff) return false;
-  return standing.views.empty() || effectiveScans(standing.views) >= 0.5 * scansAround(im, r, 4);
+  if (standing.views.empty()) return true;
+  const int around = scansAround(im, r, 4);
+  const double scans = effectiveScans(standing.views);
+  if (smaller_than_a_knob && around > 1 && scans < kMoreThanOneScan) return false;
+  return scans >= 0.5 * around;
 }
 
-// The fewest cells a handle's group may have: five where the cells around hold enough points
-// that nearly every cell of a knob 3 cm across holds the two a cell needs to count; fewer where
-// sampling is sparse (a wall cabinet seen from below, a point or two a cell), in proportion to
-// the chance that a cell holds two points or more (Poisson, at the `typical` count around). Not
-// where the cells are `noisy` (their noise hides a handle's height): there the pooled cells
-// show a handle, over more cells than its own, and noise alone lifts a few.
-double leastHandleCells(double typical, bool noisy) {
-  constexpr double kDenseCells = 5, kFewest = 3;
-  if (noisy) return kDenseCells;
+// A group's cells at the sampling around it: `dense` where nearly every cell holds the two points
+// its own mean needs to count; fewer where sampling is sparse (a wall cabinet seen from below, a
+// point or two a cell), in proportion to the chance that a cell holds two points or more
+// (Poisson, at the `typical` count around); three at least.
+double cellsAtSampling(double dense, double typical) {
+  constexpr double kFewestCells = 3;
   const double two_or_more = 1 - std::exp(-typical) * (1 + typical);
-  return std::max(kFewest, std::ceil(kDenseCells * two_or_more - 1e-9));
+  return std::max(kFewestCells, std::ceil(dense * two_or_more - 1e-9));
+}
+
+// A knob 3 cm across covers seven cells of 1 cm and shows in five: the cells it half fills fall
+// short of a handle's height. A cluster of dust or a reflection, about 1 cm across, shows in
+// three or four.
+constexpr double kKnobCells = 5;
+
+// The fewest cells a handle's group may have: four of a knob's five at the sampling around, as
+// under a camera's noise its cells fall short of its height more often (the scans tell such a
+// group from dust: `showsAHandlesFace`). Five where the cells are `noisy` (their noise hides a
+// handle's height): there the pooled cells show a handle, over more cells than its own, and
+// noise alone lifts a few.
+double leastHandleCells(double typical, bool noisy) {
+  constexpr double kCellsInNoise = 4;
+  return noisy ? kKnobCells : cellsAtSampling(kCellsInNoise, typical);
 }
 
 // Whether a handle's core (the region of its proud cells) stands on a front: the plane shows all
@@ -508,7 +527,8 @@ std::vector<ImageHandle> findHandles(const PlaneImage& im, const Cloud& cloud, c
     for (int c : group) near += im.front_count[c], far += im.beyond[c];
     if (far > kFarShare * near) continue;
     const StandingPoints standing = standingPoints(im, cloud, group, height, views);
-    if (!showsAHandlesFace(im, r, standing, typical, p)) continue;
+    const bool smaller_than_a_knob = double(group.size()) < cellsAtSampling(kKnobCells, typical);
+    if (!showsAHandlesFace(im, r, smaller_than_a_knob, standing, typical, p)) continue;
     ImageHandle h;
     h.extent = r;
     h.centre = Eigen::Vector2d((r.s0 + r.s1) / 2, (r.t0 + r.t1) / 2);

@@ -177,6 +177,25 @@ TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
   EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
 }
 
+TEST(Fronts, AClusterOfDustAsSmallAsAKnobThatOneOfTwoScansSawIsNoHandle) {
+  // The row of the tests above seen by two scans alike, and a cluster of dust 1.6 cm across 3 cm
+  // in front of the first door that one of them saw: four cells, as few as a small knob in a
+  // camera's noise shows in. Its points are one scan's, which is half of the scans around.
+  Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
+  std::vector<std::uint64_t> views(cloud.size());
+  for (std::size_t i = 0; i < views.size(); ++i) views[i] = std::uint64_t(1) << (i % 2);
+  for (double x = -0.008; x <= 0.008; x += 0.0025)
+    for (double z = -0.008; z <= 0.008; z += 0.0025) {
+      if (x * x + z * z > 0.008 * 0.008) continue;
+      cloud.push_back(facingMinusY(0.205 + x, -0.03, 0.305 + z));
+      views.push_back(1);
+    }
+  const std::vector<DetectedFront> fronts = frontsOfRow(cloud, views);
+  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
+  ASSERT_TRUE(fronts[0].handle.has_value());
+  EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
+}
+
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
 // row's ends at different heights. Handles alone read them as one 0.8 m column of two stacked
 // fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor
@@ -258,6 +277,14 @@ TEST(Fronts, KnobsOnARowSeenSparselyShowInPooledCells) {
   CameraRow sparse;
   sparse.spacing = 0.007, sparse.knob_radius = 0.015, sparse.knob_height = 0.03;
   expectRowOfKnobbedFronts(frontsOfRow(noisyRowWithKnobs(kRowKnobs, sparse)));
+}
+
+TEST(Fronts, SmallKnobsInCameraNoiseShowInFourCells) {
+  // Knobs 2.4 cm across standing 3 cm out, in the camera's noise: the cells they half fill fall
+  // short of a handle's height, and some show in four cells only.
+  CameraRow small;
+  small.knob_radius = 0.012, small.knob_height = 0.03;
+  expectRowOfKnobbedFronts(frontsOfRow(noisyRowWithKnobs(kRowKnobs, small)));
 }
 
 // Two wall-cabinet doors facing -y (0-0.4 and 0.4-0.8 m, seen from 1.45 m up to 1.95 m) as a
