@@ -158,17 +158,17 @@ TEST(Fronts, AStripStandingFartherOutThanHandlesDoIsNoHandle) {
   EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
 }
 
-TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
-  // The row of the tests above seen by four scans alike, and a knob-sized cluster 3 cm in front of
-  // the first door that one of them saw (dust): its plane is seen behind it by the others. Read as
-  // a second handle on that door it would split the door in two.
+// The row of the tests above seen by `scans` scans alike, and a cluster of dust `radius` around
+// (x, z), 3 cm in front of the first door, that the first scan alone saw (as densely as its
+// returns there): no handle. Read as a second handle on that door it would split the door in two.
+void expectDustOneScanSawIsNoHandle(int scans, double radius, double x, double z) {
   Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
   std::vector<std::uint64_t> views(cloud.size());
-  for (std::size_t i = 0; i < views.size(); ++i) views[i] = std::uint64_t(1) << (i % 4);
-  for (double x = -0.015; x <= 0.015; x += 0.0025)  // as dense as that scan's returns there
-    for (double z = -0.015; z <= 0.015; z += 0.0025) {
-      if (x * x + z * z > 0.015 * 0.015) continue;
-      cloud.push_back(facingMinusY(0.20 + x, -0.03, 0.30 + z));
+  for (std::size_t i = 0; i < views.size(); ++i) views[i] = std::uint64_t(1) << (i % scans);
+  for (double dx = -radius; dx <= radius; dx += 0.0025)
+    for (double dz = -radius; dz <= radius; dz += 0.0025) {
+      if (dx * dx + dz * dz > radius * radius) continue;
+      cloud.push_back(facingMinusY(x + dx, -0.03, z + dz));
       views.push_back(1);
     }
   const std::vector<DetectedFront> fronts = frontsOfRow(cloud, views);
@@ -177,23 +177,15 @@ TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
   EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
 }
 
+TEST(Fronts, WhatOnlyOneOfTheScansSawStandingOutIsNoHandle) {
+  // A knob-sized cluster, 3 cm across, that one scan of four saw: the others see its plane behind it.
+  expectDustOneScanSawIsNoHandle(4, 0.015, 0.20, 0.30);
+}
+
 TEST(Fronts, AClusterOfDustAsSmallAsAKnobThatOneOfTwoScansSawIsNoHandle) {
-  // The row of the tests above seen by two scans alike, and a cluster of dust 1.6 cm across 3 cm
-  // in front of the first door that one of them saw: four cells, as few as a small knob in a
+  // A cluster 1.6 cm across that one scan of two saw: four cells, as few as a small knob in a
   // camera's noise shows in. Its points are one scan's, which is half of the scans around.
-  Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
-  std::vector<std::uint64_t> views(cloud.size());
-  for (std::size_t i = 0; i < views.size(); ++i) views[i] = std::uint64_t(1) << (i % 2);
-  for (double x = -0.008; x <= 0.008; x += 0.0025)
-    for (double z = -0.008; z <= 0.008; z += 0.0025) {
-      if (x * x + z * z > 0.008 * 0.008) continue;
-      cloud.push_back(facingMinusY(0.205 + x, -0.03, 0.305 + z));
-      views.push_back(1);
-    }
-  const std::vector<DetectedFront> fronts = frontsOfRow(cloud, views);
-  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(fronts));
-  ASSERT_TRUE(fronts[0].handle.has_value());
-  EXPECT_NEAR(fronts[0].handle->position.z(), 0.70, 0.02);
+  expectDustOneScanSawIsNoHandle(2, 0.008, 0.205, 0.305);
 }
 
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
