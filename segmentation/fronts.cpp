@@ -952,9 +952,18 @@ class Layout {
     leaves.push_back({r, inside});
   }
 
-  // The best-supported line across the column that cuts off a sliver (a plinth, a reveal: too
-  // small to be a front) or has a front's fill of points on both sides (the ragged edge of what
-  // the sensor saw is no border).
+  // Whether `strip`, cut off `rest`, is a sliver: too small to be a front (a plinth, a reveal),
+  // and seen at least half as fully as the rest. A strip much emptier than the rest is where the
+  // sensor's view of the front ends, raggedly (a wall cabinet seen from below); cut off there,
+  // the next line down would cut off the next such strip, and the front would shrink away from
+  // its seen top.
+  bool isSliver(const Region& strip, const Region& rest) const {
+    constexpr double kSeenAsTheRest = 0.5;
+    return strip.height() * p_.cell < p_.min_height && fillOf(occupied_, im_, strip) >= kSeenAsTheRest * fillOf(occupied_, im_, rest);
+  }
+
+  // The best-supported line across the column that cuts off a sliver or has a front's fill of
+  // points on both sides (the ragged edge of what the sensor saw is no border).
   bool cutAlongLine(const Region& r, Region& a, Region& b) const {
     const double least = kLeastPart / p_.cell;
     double best = p_.min_side_support;
@@ -964,7 +973,8 @@ class Layout {
       const double c = l.coverage(r.s0, r.s1, p_.cell);
       Region below = r, above = r;
       below.t1 = above.t0 = l.position;
-      const bool sliver = std::min(below.height(), above.height()) * p_.cell < p_.min_height;
+      const bool below_thinner = below.height() <= above.height();
+      const bool sliver = isSliver(below_thinner ? below : above, below_thinner ? above : below);
       const bool filled = fillOf(occupied_, im_, below) >= p_.min_fill && fillOf(occupied_, im_, above) >= p_.min_fill;
       if (c > best && (sliver || filled)) best = c, found = true, a = below, b = above;
     }

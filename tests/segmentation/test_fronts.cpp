@@ -285,8 +285,10 @@ TEST(Fronts, SmallKnobsInCameraNoiseShowInFourCells) {
 // 1.2 cm wide whose foot is 2 cm above the doors' lower edge; both stand 3 cm out and hide the
 // plane behind them (the bar's underside and sides, seen as well, double the returns there; the
 // knob's, where `knob_sides_seen`). With `shadows`, the sensor's view past them hides the plane
-// 2 cm above the knob and 1.8 cm to the right of the bar.
-Cloud wallDoorsSeenSparselyFromBelow(double returns, bool knob_sides_seen, bool shadows) {
+// 2 cm above the knob and 1.8 cm to the right of the bar. With `ragged_top`, the views end
+// between 1.75 and 1.95 m, fewer reaching higher: above 1.75 m the returns thin out to none at
+// 1.95 m (as the square of the distance left to it).
+Cloud wallDoorsSeenSparselyFromBelow(double returns, bool knob_sides_seen, bool shadows, bool ragged_top = false) {
   Cloud cloud;
   Random random(11, 0);
   const Eigen::Vector2d knob(0.36, 1.53);
@@ -300,6 +302,7 @@ Cloud wallDoorsSeenSparselyFromBelow(double returns, bool knob_sides_seen, bool 
   };
   for (int k = 0; k < int(returns * 80 * 50); ++k) {
     const Eigen::Vector2d q(0.8 * random.uniform(), 1.45 + 0.5 * random.uniform());
+    if (ragged_top && q.y() > 1.75 && random.uniform() > std::pow((1.95 - q.y()) / 0.2, 2)) continue;
     if (bar.contains(q) || (knob_sides_seen && onKnob(q))) {
       add(q, 0.03), add(q, 0.03);
     } else if (onKnob(q)) {
@@ -342,6 +345,17 @@ TEST(Fronts, AKnobWhoseCellsHoldAPointOrTwoShowsInPooledCells) {
     EXPECT_NEAR(fronts[k].corners[0].x(), 0.4 * double(k), 0.02) << k;
     EXPECT_NEAR(fronts[k].corners[1].x(), 0.4 * double(k + 1), 0.02) << k;
   }
+}
+
+TEST(Fronts, WallDoorsAreNotCutDownToWhereTheirViewsBeginToThin) {
+  // Where the views of the doors end raggedly, the border of what was seen shows lines across
+  // them every 2 cm or so. The strip above the highest line is a sliver too thin for a front; cut
+  // off as one, the strip above the next line down is one too, and so on: the doors ended at
+  // 1.78 and 1.80 m. A strip is a sliver only where it is seen at least half as fully as the
+  // rest of the front (a plinth, a reveal).
+  const std::vector<DetectedFront> fronts = frontsOfRow(wallDoorsSeenSparselyFromBelow(2.0, true, false, true));
+  ASSERT_NO_FATAL_FAILURE(expectTheWallDoorsHandles(fronts));
+  for (const DetectedFront& f : fronts) EXPECT_GT(f.corners[2].z(), 1.85);
 }
 
 struct SimulatedModel {
