@@ -952,14 +952,14 @@ class Layout {
     leaves.push_back({r, inside});
   }
 
-  // Whether `strip`, cut off `rest`, is a sliver: too small to be a front (a plinth, a reveal),
-  // and seen at least half as fully as the rest. A strip much emptier than the rest is where the
-  // sensor's view of the front ends, raggedly (a wall cabinet seen from below); cut off there,
-  // the next line down would cut off the next such strip, and the front would shrink away from
-  // its seen top.
-  bool isSliver(const Region& strip, const Region& rest) const {
+  // Whether a strip `height` cells tall and filled `fill`, cut off a part filled `rest_fill`, is
+  // a sliver: too small to be a front (a plinth, a reveal), and seen at least half as fully as
+  // the rest. A strip much emptier than the rest is where the sensor's view of the front ends,
+  // raggedly (a wall cabinet seen from below); cut off there, the next line down would cut off
+  // the next such strip, and the front would shrink away from its seen top.
+  bool isSliver(double height, double fill, double rest_fill) const {
     constexpr double kSeenAsTheRest = 0.5;
-    return strip.height() * p_.cell < p_.min_height && fillOf(occupied_, im_, strip) >= kSeenAsTheRest * fillOf(occupied_, im_, rest);
+    return height * p_.cell < p_.min_height && fill >= kSeenAsTheRest * rest_fill;
   }
 
   // The best-supported line across the column that cuts off a sliver or has a front's fill of
@@ -973,9 +973,10 @@ class Layout {
       const double c = l.coverage(r.s0, r.s1, p_.cell);
       Region below = r, above = r;
       below.t1 = above.t0 = l.position;
-      const bool below_thinner = below.height() <= above.height();
-      const bool sliver = isSliver(below_thinner ? below : above, below_thinner ? above : below);
-      const bool filled = fillOf(occupied_, im_, below) >= p_.min_fill && fillOf(occupied_, im_, above) >= p_.min_fill;
+      const double below_fill = fillOf(occupied_, im_, below), above_fill = fillOf(occupied_, im_, above);
+      const bool sliver = below.height() <= above.height() ? isSliver(below.height(), below_fill, above_fill)
+                                                           : isSliver(above.height(), above_fill, below_fill);
+      const bool filled = below_fill >= p_.min_fill && above_fill >= p_.min_fill;
       if (c > best && (sliver || filled)) best = c, found = true, a = below, b = above;
     }
     return found;
