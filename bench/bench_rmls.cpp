@@ -3,7 +3,8 @@
 //
 // Usage: kUsage below, which --help prints. The surfaces: the analytic plane, sphere and
 // cylinder, then one real mesh per class from ../shared/data/meshes; --surface keeps the surfaces
-// whose name contains NAME, --seed draws other noise and outliers.
+// whose name contains NAME, --case the cases whose name does ("clean", "sparse", "clustered",
+// "holes"), --seed draws other noise and outliers.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -38,7 +39,7 @@
 
 namespace {
 constexpr const char* kUsage =
-    "build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only] [--surface NAME] [--seed N]\n"
+    "build/bench/bench_rmls [--step S] [--repeats N] [--meshes-only] [--surface NAME] [--case NAME] [--seed N]\n"
     "build/bench/bench_rmls --real ../shared/data/real/table_scene_lms400.pcd [--step S]\n";
 
 using namespace kitchenmap;
@@ -208,7 +209,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::string real;
   bool only_meshes = false;
-  std::string only_surface;
+  std::string only_surface, only_case;
   unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--step") && i + 1 < argc) step = std::atof(argv[++i]);
@@ -216,6 +217,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--real") && i + 1 < argc) real = argv[++i];
     else if (!std::strcmp(argv[i], "--meshes-only")) only_meshes = true;
     else if (!std::strcmp(argv[i], "--surface") && i + 1 < argc) only_surface = argv[++i];
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
   }
   if (!real.empty()) {
@@ -247,7 +249,7 @@ int main(int argc, char** argv) {
   for (const auto& surface : surfaces)
     for (const Noise& c : cases) {
       if (only_meshes && surface->name().rfind("mesh", 0) != 0) continue;
-      if (surface->name().find(only_surface) == std::string::npos) continue;
+      if (surface->name().find(only_surface) == std::string::npos || std::string(c.name).find(only_case) == std::string::npos) continue;
       SurfaceSampling s;
       s.seed = seed;
       s.noise_stddev = c.noise;

@@ -50,7 +50,7 @@ Eigen::Array3i cellOfKey(CellKey k) {
 }
 
 struct Settings {  // the parameters in normalised units
-  double step, radius, hole_radius, h, bandwidth, inlier_distance, max_move;
+  double step, radius, hole_radius, h, bandwidth, plain_bandwidth, inlier_distance, max_move;
   std::size_t min_support;
   int robust_iterations;
   double tukey_cutoff, clean_outside_share, clean_residual_share, consistency;
@@ -232,17 +232,15 @@ class LocalSurface {
     Projection out;
     const WeightedPlaneFit plane = localPlane(guess, radius, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
-    near_.clear();
-    for (std::size_t j = 0; j < idx_.size(); ++j)
-      if (std::abs(plane.normal.dot(offsets_[j] - plane.centroid)) < kPlainBands * plane.band) near_.push_back(static_cast<std::uint32_t>(j));
-    // Plain MLS (the near neighbours, Gaussian weights, over their own PCA plane as standard MLS
-    // takes it) is the most efficient fit on clean data. It is kept where nearly all weight lies
+    selectPlainNeighbours(plane, radius);
+    // Plain MLS (the near neighbours, wide Gaussian weights, over their own PCA plane as standard
+    // MLS takes it) is the most efficient fit on clean data. It is kept where nearly all weight lies
     // inside the noise band, as Gaussian noise alone leaves it, or where the robust fit (the
     // WRANSAC inliers over their plane, clumps weighed down, Tukey reweighting) agrees with it
     // within its noise: outliers that matter pull it farther.
     const bool clean_in_band = 1.0 - plane.inlier_weight_share < s_.clean_outside_share;
     const Frame wransac(plane.normal, plane.centroid);
-    SurfaceFit fit = fitOver(pcaFrameOf(near_, wransac), near_, gaussian_, 0, !clean_in_band, radius);
+    SurfaceFit fit = fitOver(pcaFrameOf(near_, wransac), near_, plain_weights_, 0, !clean_in_band, radius);
     // The band of a neighbourhood cut off on one side (at a border) can come out well below the
     // noise, leaving much weight outside: it is clean all the same where plain MLS leaves almost
     // none of it beyond the cloud's typical band.
@@ -281,28 +279,61 @@ class LocalSurface {
   }
 
  private:
-  // The guess's neighbours within `radius` (idx_, offsets_, their Gaussian and clump weights) and
-  // their WRANSAC plane; not ok where there are too few neighbours.
+  // The guess's neighbours (idx_, offsets_): first those within `radius` (inner_, with their
+  // Gaussian and clump weights), whose WRANSAC plane it returns, then the others out to
+  // hypot(radius, step), so that plain MLS finds the surface's points within `radius` of the
+  // guess's foot on that plane when the guess lies up to a step off it. Not ok with too few.
   WeightedPlaneFit localPlane(const Eigen::Vector3d& guess, double radius, Random& random) {
-    index_.withinRadius(guess.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
+    index_.withinRadius(guess.cast<float>(), static_cast<float>(std::hypot(radius, s_.step)), idx_, sq_, false);
+    inner_ = innerFirst(radius);
     // Fewer neighbours than a surface of min_density_share of the typical density would give: a
     // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
     // (and hole filling would grow on).
-    if (idx_.size() < 3 || double(idx_.size()) < s_.min_neighbours_per_area * radius * radius) return {};
+    if (inner_ < 3 || double(inner_) < s_.min_neighbours_per_area * radius * radius) return {};
     offsets_.resize(idx_.size());
-    gaussian_.resize(idx_.size());
-    weights_.resize(idx_.size());
+    weights_.resize(inner_);
+    for (std::size_t j = 0; j < idx_.size(); ++j) offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
     // A guess far from the data (inside a hole) widens its bandwidth by its distance to the
     // nearest point, so that the rim all round weighs alike instead of the nearest point alone.
-    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + double(*std::min_element(sq_.begin(), sq_.end()));
-    for (std::size_t j = 0; j < idx_.size(); ++j) {
-      offsets_[j] = unit_[idx_[j]].getVector3fMap().cast<double>() - guess;
-      gaussian_[j] = std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
+    nearest_sq_ = double(*std::min_element(sq_.begin(), sq_.begin() + inner_));
+    const double bandwidth_sq = s_.bandwidth * s_.bandwidth + nearest_sq_;
+    for (std::size_t j = 0; j < inner_; ++j) {
       // Points of clumps denser than the cloud usually is (small outlier clusters, overlapping
       // scans) weigh as the same area of surface would.
-      weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * gaussian_[j];
+      weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
     }
-    return fitPlaneWeightedRansac(offsets_.data(), weights_.data(), idx_.size(), s_.ransac, random);
+    return fitPlaneWeightedRansac(offsets_.data(), weights_.data(), inner_, s_.ransac, random);
+  }
+
+  // Reorders idx_ and sq_ so that the neighbours within `radius` come first; returns their count.
+  std::size_t innerFirst(double radius) {
+    const float limit = static_cast<float>(radius * radius);
+    std::size_t inner = 0;
+    for (std::size_t j = 0; j < idx_.size(); ++j)
+      if (sq_[j] < limit) {
+        std::swap(idx_[j], idx_[inner]);
+        std::swap(sq_[j], sq_[inner]);
+        ++inner;
+      }
+    return inner;
+  }
+
+  // Plain MLS's neighbours (near_) and their weights (plain_weights_): those within `radius` of
+  // the guess's foot on `plane` and within kPlainBands bands of it, weighted by their distance
+  // to the foot. Taken round the guess instead, which may lie a few noise sigmas off the surface
+  // where the noise spreads it over two cells, the ball would keep the rim's points on the
+  // guess's side and lose the others, and tilt the fit towards the guess.
+  void selectPlainNeighbours(const WeightedPlaneFit& plane, double radius) {
+    const Eigen::Vector3d foot = plane.normal * plane.normal.dot(plane.centroid);
+    const double bandwidth_sq = s_.plain_bandwidth * s_.plain_bandwidth + nearest_sq_;
+    near_.clear();
+    plain_weights_.assign(idx_.size(), 0.0);
+    for (std::size_t j = 0; j < idx_.size(); ++j) {
+      const double from_foot_sq = (offsets_[j] - foot).squaredNorm();
+      if (from_foot_sq >= radius * radius || std::abs(plane.normal.dot(offsets_[j] - plane.centroid)) >= kPlainBands * plane.band) continue;
+      near_.push_back(static_cast<std::uint32_t>(j));
+      plain_weights_[j] = std::exp(-from_foot_sq / bandwidth_sq);
+    }
   }
 
   // The plane through the mean of the neighbours `members` along their least spread (PCA), its
@@ -354,8 +385,10 @@ class LocalSurface {
   std::vector<std::uint32_t> idx_;
   std::vector<float> sq_, local_density_;
   std::vector<Eigen::Vector3d> offsets_, uvw_;
-  std::vector<double> gaussian_, weights_, member_weights_;
+  std::vector<double> weights_, plain_weights_, member_weights_;
   std::vector<std::uint32_t> near_;
+  std::size_t inner_ = 0;    // idx_[0..inner_) lie within the radius of the guess
+  double nearest_sq_ = 0;    // squared distance from the guess to its nearest neighbour
 };
 
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
@@ -377,6 +410,7 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
              : p.radius_in_steps > 0 ? p.radius_in_steps * s.step
                                      : std::max(3 * s.h, 1.5 * s.step);
   s.bandwidth = p.bandwidth_in_radii * s.radius;
+  s.plain_bandwidth = p.plain_bandwidth_in_radii * s.radius;
   s.hole_radius = s.radius + 0.5 * p.max_hole_steps * s.step;
   s.min_support = static_cast<std::size_t>(std::max(3, p.min_support));
   s.robust_iterations = std::max(0, p.robust_iterations);
@@ -579,6 +613,48 @@ void capBand(double cap, Settings& s) {
   s.ransac.band_min = std::min(s.ransac.band_min, s.ransac.band_max);
 }
 
+// Projections this close along their normal (in steps), with normals this close, are on the same surface.
+constexpr double kSameSurfaceSteps = 0.5;
+constexpr double kSameSurfaceCos = 0.7;
+
+bool onSameSurface(const Projection& a, const Projection& b, double step) {
+  return std::abs(a.normal.dot(b.point - a.point)) <= kSameSurfaceSteps * step && std::abs(a.normal.dot(b.normal)) >= kSameSurfaceCos;
+}
+
+// Projections that landed in the same cell on the same surface become one, their mean (the
+// others are no longer ok); returns how many were merged away. A noisy surface spreads over two
+// cells across it, and the guess of each lies on its own side: each fit leans a little towards
+// the points of its own cell, the one up, the other down, and their mean evens that out.
+std::size_t mergeSameSurface(std::vector<Projection>& projections, double step) {
+  std::vector<std::pair<CellKey, std::uint32_t>> landed;
+  for (std::size_t i = 0; i < projections.size(); ++i)
+    if (projections[i].ok) landed.emplace_back(keyOf(cellOf(projections[i].point, step)), static_cast<std::uint32_t>(i));
+  std::sort(landed.begin(), landed.end());
+  std::size_t merged = 0;
+  for (std::size_t b = 0, e = 0; b < landed.size(); b = e) {
+    while (e < landed.size() && landed[e].first == landed[b].first) ++e;
+    Projection& first = projections[landed[b].second];
+    Projection sum = first;
+    int count = 1;
+    for (std::size_t k = b + 1; k < e; ++k) {
+      Projection& other = projections[landed[k].second];
+      if (!onSameSurface(first, other, step)) continue;
+      sum.point += other.point;
+      sum.normal += other.normal.dot(first.normal) < 0 ? -other.normal : other.normal;
+      sum.curvature += other.curvature;
+      sum.rgb += other.rgb;
+      other.ok = false;
+      ++count;
+    }
+    merged += std::size_t(count - 1);
+    first.point = sum.point / count;
+    first.normal = sum.normal.normalized();
+    first.curvature = sum.curvature / count;
+    first.rgb = sum.rgb / count;
+  }
+  return merged;
+}
+
 void appendPoint(const Projection& pr, const Normalisation& norm, bool color, CloudData& out) {
   Point p;
   p.getVector3fMap() = norm.toWorld(pr.point).cast<float>();
@@ -628,18 +704,18 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
     s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(centroids);
   if (params.band_cap_in_typical > 0) capBand(params.band_cap_in_typical, s);
   Resampler resampler(unit, index, relative_density, s, params);
-  const std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
+  std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
+  result.merged = mergeSameSurface(grid, s.step);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
 
   result.cloud.fields.normals = result.cloud.fields.curvature = true;
   result.cloud.fields.color = input.fields.color;
   result.grid_points = grid.size();
   result.hole_points = holes.size();
-  for (const std::vector<Projection>* set : {&grid, &holes})
-    for (const Projection& pr : *set) {
+  for (const std::vector<Projection>* set : {static_cast<const std::vector<Projection>*>(&grid), &holes})
+    for (const Projection& pr : *set)
       if (pr.ok) appendPoint(pr, norm, input.fields.color, result.cloud);
-      else ++result.dropped;
-    }
+  result.dropped = grid.size() + holes.size() - result.cloud.size() - result.merged;
   result.cloud.cloud.width = static_cast<std::uint32_t>(result.cloud.cloud.size());
   result.cloud.cloud.height = 1;
   result.cloud.width = result.cloud.cloud.width;

@@ -24,13 +24,20 @@
 // 5. A weighted polynomial of the heights over that plane is fitted to the inliers, reweighted
 //    with Tukey's biweight, and the guess is projected onto it; the normal comes from the
 //    polynomial's gradient, the colour is the fitted points' weighted mean. Robustness only
-//    costs efficiency on clean data, so plain MLS (every neighbour but gross outliers, over
-//    their own PCA plane, no clump or Tukey weights) is used where almost no weight falls
-//    outside the band or beyond the typical band from the plain fit (a border's half-disc can
-//    get a band well below the noise), or where the robust fit's height agrees with it within
+//    costs efficiency on clean data, so plain MLS is used where almost no weight falls outside
+//    the band or beyond the typical band from the plain fit (a border's half-disc can get a
+//    band well below the noise), or where the robust fit's height agrees with it within
 //    the noise (`consistency_in_errors` of its standard errors): outliers that matter pull it
-//    farther. Guesses with too little support, too few neighbours for the cloud's density (a few
-//    sparse outliers together), or too far from their surface (isolated outliers), are dropped.
+//    farther. Plain MLS takes the neighbours within `radius` of the guess's foot on its plane
+//    (a ball round the guess, which can lie a few sigmas off the surface, keeps the rim's points
+//    on its side only), all but gross outliers, over their own PCA plane, with Gaussian weights
+//    twice as wide (nearer the least-variance uniform weights; the points are all on the
+//    surface) and no clump or Tukey weights. Guesses with too little support, too few
+//    neighbours for the cloud's density (a few sparse outliers together), or too far from their
+//    surface (isolated outliers), are dropped.
+// 6. Guesses of neighbouring cells that land on the same surface in the same cell (a noisy
+//    surface spreads over two cells across) become one point, their mean: the output keeps one
+//    point per cell, and the two, each pulled towards the points of its own cell, even out.
 #include <cstddef>
 #include <cstdint>
 
@@ -50,7 +57,8 @@ struct RmlsParams {
   double weight_stddev_multiplier = 1.0;  // k in h = mu + k * sigma
   double density_radius_in_h = 0.5;  // neighbour counts within this many h: over-dense points weigh typical / own,
                                      // locally isolated ones do not count in hole filling's surround test (0: off)
-  double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii
+  double bandwidth_in_radii = 1.0;  // Gaussian weights exp(-d^2 / b^2) with b this many radii ...
+  double plain_bandwidth_in_radii = 2.0;  // ... and this many in plain MLS, whose neighbours are all on the surface
   double inlier_distance = 0.0;     // metres: WRANSAC inlier band; 0: h / 2
   int min_support = 8;              // fewer plane inliers than this: the guess is dropped
   double min_density_share = 0.1;   // fewer neighbours than a surface this share of the cloud's median density
@@ -76,6 +84,7 @@ struct RmlsResult {
   std::size_t grid_points = 0;   // initial guesses from occupied cells
   std::size_t hole_points = 0;   // guesses added by hole filling
   std::size_t dropped = 0;       // guesses without a usable neighbourhood
+  std::size_t merged = 0;        // guesses merged into another's point (the same surface in the same cell)
   double h = 0;                  // metres
   double radius = 0;             // metres, as used
   double inlier_distance = 0;    // metres, as used

@@ -31,7 +31,8 @@ target_link_libraries(test_core PRIVATE kitchenmap_test_support GTest::gtest_mai
 gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
 add_executable(test_resampling resampling/test_rmls.cpp)
-target_link_libraries(test_resampling PRIVATE kitchenmap_test_support kitchenmap_resampling kitchenmap_simulation GTest::gtest_main)
+target_link_libraries(test_resampling PRIVATE kitchenmap_test_support kitchenmap_resampling kitchenmap_simulation GTest::gtest_main
+  pcl_surface pcl_search pcl_kdtree)
 gtest_discover_tests(test_resampling DISCOVERY_TIMEOUT 60)
 
 add_executable(test_apps apps/test_cli.cpp)

@@ -2,6 +2,9 @@
 // determinism.
 #include <gtest/gtest.h>
 
+#include <pcl/search/kdtree.h>
+#include <pcl/surface/mls.h>
+
 #include "core/errors.h"
 #include "resampling/rmls.h"
 #include "simulation/mesh_io.h"
@@ -82,15 +85,54 @@ TEST(Rmls, IsAsAccurateAsPlainMlsOnCleanData) {
 // Where a few outlier clusters 4 mm off the surface fall into one neighbourhood on the same side
 // (30% of the points are in clusters, so some do), the band adapted to their spread until it held
 // them, they passed for noise, and the plain fit was pulled 2-3 mm towards them. The band is
-// capped at the cloud's typical band, which the clusters elsewhere leave at the noise's.
+// capped at the cloud's typical band, which the clusters elsewhere leave at the noise's: 0.39 mm
+// against 0.45 without the cap (0.52 before a cell's points on one surface were merged, which
+// averages some of the pulled points with good ones).
 TEST(Rmls, OutlierClustersPilingUpDoNotWidenTheBand) {
   const auto plane = makePlanePatch(0.15);
   const SampledSurface input = sampled(*plane, 0.001, 0.30);
   RmlsParams p = atStep5mm();
   const double capped = rmsAfterRmls(*plane, input, p);
   p.band_cap_in_typical = 0;
-  EXPECT_LT(capped, 0.8 * rmsAfterRmls(*plane, input, p));
+  EXPECT_LT(capped, 0.9 * rmsAfterRmls(*plane, input, p));
   EXPECT_LT(capped, 0.00045);
+}
+
+// PCL's MLS (order 2, the same radius, every input point projected) on the same input.
+double rmsAfterPclMls(const AnalyticSurface& surface, const SampledSurface& input, double radius) {
+  pcl::MovingLeastSquares<Point, Point> mls;
+  mls.setInputCloud(input.cloud.makeShared());
+  mls.setSearchMethod(pcl::search::KdTree<Point>::Ptr(new pcl::search::KdTree<Point>));
+  mls.setSearchRadius(radius);
+  mls.setPolynomialOrder(2);
+  Cloud out;
+  mls.process(out);
+  return measureAgainst(surface, out, {}, 0).rms;
+}
+
+// Plain MLS takes its neighbours round the guess's foot on the surface, with weights twice as
+// wide as PCL's, and the two points of a column that noise spreads over two cells are merged:
+// on clean noisy surfaces RMLS is more accurate than PCL's MLS at the same radius (bench_rmls:
+// 0.96-0.97 of its RMS; before, 1.007 on the plane). A ball round a guess that lies off the
+// surface kept the rim's points on its side, and each of the two points leaned towards its own cell.
+TEST(Rmls, IsMoreAccurateThanPclMlsOnCleanNoisySurfaces) {
+  for (const auto& surface : {makePlanePatch(0.3), makeSphere(0.08)}) {
+    const SampledSurface input = sampled(*surface, 0.002);
+    const RmlsParams p = atStep5mm();
+    const double radius = resampleRmls(fromCloud(input.cloud), p).radius;
+    EXPECT_LT(rmsAfterRmls(*surface, input, p), 0.99 * rmsAfterPclMls(*surface, input, radius)) << surface->name();
+  }
+}
+
+// A surface with noise of 2 mm spreads over two cells across at a step of 5 mm. Their guesses
+// land on the same surface, in the same cell: one point is kept per cell, not two.
+TEST(Rmls, KeepsOnePointPerCellOfANoisySurface) {
+  const auto plane = makePlanePatch(0.15);
+  const RmlsResult r = resampleRmls(fromCloud(sampled(*plane, 0.002).cloud), atStep5mm());
+  const double cells = (0.15 / 0.005) * (0.15 / 0.005);
+  EXPECT_LT(double(r.cloud.size()), 1.1 * cells);
+  EXPECT_GT(double(r.cloud.size()), 0.9 * cells);
+  EXPECT_GT(r.merged, std::size_t(0.2 * cells));
 }
 
 // At a patch's border the WRANSAC band of the half-disc of neighbours can come out well below the
