@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_set>
+#include <utility>
 
 #include <Eigen/Cholesky>
 
@@ -712,7 +713,7 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   result.cloud.fields.color = input.fields.color;
   result.grid_points = grid.size();
   result.hole_points = holes.size();
-  for (const std::vector<Projection>* set : {static_cast<const std::vector<Projection>*>(&grid), &holes})
+  for (const std::vector<Projection>* set : {&std::as_const(grid), &holes})
     for (const Projection& pr : *set)
       if (pr.ok) appendPoint(pr, norm, input.fields.color, result.cloud);
   result.dropped = grid.size() + holes.size() - result.cloud.size() - result.merged;
