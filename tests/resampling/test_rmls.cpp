@@ -118,9 +118,9 @@ double rmsAfterPclMls(const AnalyticSurface& surface, const SampledSurface& inpu
 TEST(Rmls, IsMoreAccurateThanPclMlsOnCleanNoisySurfaces) {
   for (const auto& surface : {makePlanePatch(0.3), makeSphere(0.08)}) {
     const SampledSurface input = sampled(*surface, 0.002);
-    const RmlsParams p = atStep5mm();
-    const double radius = resampleRmls(fromCloud(input.cloud), p).radius;
-    EXPECT_LT(rmsAfterRmls(*surface, input, p), 0.99 * rmsAfterPclMls(*surface, input, radius)) << surface->name();
+    const RmlsResult ours = resampleRmls(fromCloud(input.cloud), atStep5mm());
+    EXPECT_LT(measureAgainst(*surface, ours.cloud.cloud, {}, 0).rms, 0.99 * rmsAfterPclMls(*surface, input, ours.radius))
+        << surface->name();
   }
 }
 
