@@ -49,7 +49,7 @@ void addResampleCommand(CLI::App& app, Run& run) {
     const RmlsResult r = resampleRmls(in, o->rmls);
     writeCloud(o->out, r.cloud);
     const nlohmann::json j = {{"input_points", in.size()}, {"points", r.cloud.size()}, {"grid_points", r.grid_points},
-                              {"hole_points", r.hole_points}, {"merged", r.merged}, {"dropped", r.dropped}, {"h", r.h},
+                              {"hole_points", r.hole_points}, {"merged", r.merged}, {"dropped", r.dropped}, {"unbacked", r.unbacked}, {"h", r.h},
                               {"radius", r.radius}, {"inlier_distance", r.inlier_distance}};
     printFigures(j, o->json);
     return static_cast<int>(kSuccess);

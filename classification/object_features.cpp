@@ -198,6 +198,7 @@ Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed)
   RmlsParams rmls;
   rmls.step = step;
   rmls.radius_in_steps = 3;
+  rmls.min_backing = 0;
   rmls.threads = 1;  // objects are handled in parallel by the callers
   rmls.seed = static_cast<unsigned>(seed);
   Cloud resampled = resampleRmls(fromCloud(points), rmls).cloud.cloud;

@@ -44,7 +44,10 @@ nlohmann::json toJson(const FeatureParams& params);
 FeatureParams featureParamsFromJson(const nlohmann::json& j, const std::string& source);
 
 // An object's points RMLS-resampled at `step` (neighbourhoods of 3 steps: RMLS's own radius from
-// 30 neighbours would span most of a small object); the points as they are when too few remain.
+// 30 neighbours would span most of a small object), without RMLS's backing check: a fused view
+// of a small object is sparse and noisy, its rims and handles turn within a few projections, and
+// the check dropped 5-7% of the README demo's (issue 8's sessions classified worse with it,
+// docs/benchmarks.md); the points as they are when too few remain.
 Cloud resampleObjectPoints(const Cloud& points, double step, std::uint64_t seed);
 
 // `points`: one object standing upright (z up), in metres; fewer than 10 points give zeros.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 #include <utility>
 
@@ -614,6 +615,81 @@ void capBand(double cap, Settings& s) {
   s.ransac.band_min = std::min(s.ransac.band_min, s.ransac.band_max);
 }
 
+// Projections with normals this close (25 degrees) share an orientation: one may back the other.
+constexpr double kBackingCos = 0.9;
+
+// The projections' typical spacing, at least `step`: the median distance to the fourth nearest
+// other one. On the grid a cell's four edge neighbours lie a step away; in a random sampling
+// the fourth nearest point lies about the mean spacing away (when upsampling, occupied cells lie
+// as far apart as the input's points), where the nearest lies only half as far.
+double typicalSpacing(const KnnIndex& index, double step, int threads) {
+  constexpr std::size_t kNeighbours = 5;  // itself and four others
+  const Cloud& points = index.cloud();
+  std::vector<double> fourth(points.size(), 0.0);
+  const std::int64_t n = static_cast<std::int64_t>(points.size());
+#pragma omp parallel for num_threads(threadCount(threads)) schedule(dynamic, 256)
+  for (std::int64_t a = 0; a < n; ++a) {
+    std::uint32_t idx[kNeighbours];
+    float sq[kNeighbours];
+    const std::size_t found = index.nearest(points[a].getVector3fMap(), kNeighbours, idx, sq);
+    fourth[a] = found > 1 ? std::sqrt(double(sq[found - 1])) : 0.0;
+  }
+  return std::max(step, median(std::move(fourth)));
+}
+
+// Each ok projection's median distance to the tangent planes of the projections within
+// `backing_spacings` typical spacings that share its orientation; -1 for those with fewer than
+// `min_backing` of them (and the not ok).
+std::vector<double> backingOffsets(const std::vector<Projection>& projections, double step, const RmlsParams& p) {
+  Cloud points;
+  std::vector<std::uint32_t> which;
+  for (std::size_t i = 0; i < projections.size(); ++i)
+    if (projections[i].ok) {
+      Point q;
+      q.getVector3fMap() = projections[i].point.cast<float>();
+      points.push_back(q);
+      which.push_back(static_cast<std::uint32_t>(i));
+    }
+  std::vector<double> offsets(projections.size(), -1.0);
+  if (points.size() < 2) return offsets;
+  const KnnIndex index(points, p.threads);
+  const float reach = static_cast<float>(p.backing_spacings * typicalSpacing(index, step, p.threads));
+  const std::int64_t n = static_cast<std::int64_t>(points.size());
+#pragma omp parallel num_threads(threadCount(p.threads))
+  {
+    std::vector<std::uint32_t> idx;
+    std::vector<float> sq;
+    std::vector<double> off_plane;
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t a = 0; a < n; ++a) {
+      const Projection& pa = projections[which[a]];
+      index.withinRadius(points[a].getVector3fMap(), reach, idx, sq, false);
+      off_plane.clear();
+      for (std::uint32_t b : idx) {
+        const Projection& pb = projections[which[b]];
+        if (b != std::uint32_t(a) && std::abs(pb.normal.dot(pa.normal)) >= kBackingCos) off_plane.push_back(std::abs(pb.normal.dot(pa.point - pb.point)));
+      }
+      if (off_plane.size() >= std::size_t(p.min_backing)) offsets[which[a]] = median(std::move(off_plane));
+    }
+  }
+  return offsets;
+}
+
+// Drops the projections that the projections around them do not back (see the header, step 6);
+// returns how many.
+std::size_t dropUnbacked(std::vector<Projection>& projections, double step, const RmlsParams& p) {
+  const std::vector<double> offsets = backingOffsets(projections, step, p);
+  std::vector<double> backed;
+  for (double o : offsets)
+    if (o >= 0) backed.push_back(o);
+  const double limit = p.max_backing_offset > 0 && !backed.empty() ? p.max_backing_offset * median(std::move(backed))
+                                                                   : std::numeric_limits<double>::infinity();
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < projections.size(); ++i)
+    if (projections[i].ok && !(offsets[i] >= 0 && offsets[i] <= limit)) projections[i].ok = false, ++dropped;
+  return dropped;
+}
+
 // Projections this close along their normal (in steps), with normals this close, are on the same surface.
 constexpr double kSameSurfaceSteps = 0.5;
 constexpr double kSameSurfaceCos = 0.7;
@@ -706,6 +782,7 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   if (params.band_cap_in_typical > 0) capBand(params.band_cap_in_typical, s);
   Resampler resampler(unit, index, relative_density, s, params);
   std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
+  if (params.min_backing > 0) result.unbacked = dropUnbacked(grid, s.step, params);
   result.merged = mergeSameSurface(grid, s.step);
   const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
 

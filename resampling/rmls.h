@@ -35,7 +35,14 @@
 //    surface) and no clump or Tukey weights. Guesses with too little support, too few
 //    neighbours for the cloud's density (a few sparse outliers together), or too far from their
 //    surface (isolated outliers), are dropped.
-// 6. Guesses of neighbouring cells that land on the same surface in the same cell (a noisy
+// 6. A projection must be backed by the projections around it, within `backing_spacings` of
+//    their typical spacing (a step on the grid, the input's spacing when upsampling): at least
+//    `min_backing` of them with normals within 25 degrees of its own, and it on their tangent
+//    planes, within `max_backing_offset` times the cloud's median of that offset. A guess in a
+//    cell that only outliers occupy (a cluster off an edge, a clump of sparse outliers) can find
+//    a plane of its own there, the cluster's or a chamfer across the edge, which no surface
+//    round it continues; such projections are dropped.
+// 7. Guesses of neighbouring cells that land on the same surface in the same cell (a noisy
 //    surface spreads over two cells across) become one point, their mean: the output keeps one
 //    point per cell, and the two, each pulled towards the points of its own cell, even out.
 #include <cstddef>
@@ -72,6 +79,9 @@ struct RmlsParams {
   double clean_residual_share = 0.03;  // ... as also where plain MLS leaves less than this beyond the typical band
   double consistency_in_errors = 1.0;  // else plain MLS still, if the robust fit's height is within this many of its standard errors
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
+  double backing_spacings = 2.0;    // a projection's backing: the projections within this many of their typical spacings ...
+  int min_backing = 3;              // ... of which at least this many share its orientation (fewer: dropped; 0: no backing check) ...
+  double max_backing_offset = 3.0;  // ... and it lies on their tangent planes within this many times the cloud's median (0: no check)
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
   int ransac_max_iterations = 100;
@@ -84,6 +94,7 @@ struct RmlsResult {
   std::size_t grid_points = 0;   // initial guesses from occupied cells
   std::size_t hole_points = 0;   // guesses added by hole filling
   std::size_t dropped = 0;       // guesses without a usable neighbourhood
+  std::size_t unbacked = 0;      // guesses dropped as no surface round them backs their projection (also in `dropped`)
   std::size_t merged = 0;        // guesses merged into another's point (the same surface in the same cell)
   double h = 0;                  // metres
   double radius = 0;             // metres, as used

@@ -156,6 +156,20 @@ TEST(Cli, RegisterWithoutOverlapIsExitThreeAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(d.file("t.txt")));
 }
 
+// resample's figures add up: every guess becomes a point, is merged into another's or is dropped
+// (the unbacked among the dropped), and the file holds the points it reports.
+TEST(Cli, ResampleReportsWhereEveryGuessWent) {
+  test::ScratchDir d;
+  const Outcome o = run("resample --quiet --json --step 0.005 " + test::sharedData("pcl-oracles/bunny.pcd") + " " + d.file("r.pcd"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  const long guesses = j["grid_points"].get<long>() + j["hole_points"].get<long>();
+  EXPECT_EQ(guesses, j["points"].get<long>() + j["merged"].get<long>() + j["dropped"].get<long>()) << o.out;
+  EXPECT_LE(j["unbacked"].get<long>(), j["dropped"].get<long>()) << o.out;
+  EXPECT_EQ(long(readCloud(d.file("r.pcd")).size()), j["points"].get<long>());
+  EXPECT_GT(j["points"].get<long>(), 100) << o.out;
+}
+
 TEST(Cli, MergeASessionWithoutManifest) {
   test::ScratchDir d;
   std::filesystem::create_directories(d.file("session"));

@@ -47,8 +47,9 @@ TEST_P(RmlsOnAPlane, StaysOnTheSurfaceAndCoversIt) {
 
 INSTANTIATE_TEST_SUITE_P(Noise, RmlsOnAPlane,
                          ::testing::Values(Case{"clean_2mm", 0.002, 0, 0, 0.0006, 0.0012},
-                                           // A few isolated outlier groups survive: the RMS is theirs, the p95 the surface's.
-                                           Case{"sparse10", 0.001, 0.10, 0, 0.003, 0.0006},
+                                           // Isolated outlier groups find planes of their own, which no surface
+                                           // round them backs: with those kept the RMS was theirs (1.4 mm).
+                                           Case{"sparse10", 0.001, 0.10, 0, 0.0006, 0.0006},
                                            Case{"clustered30", 0.001, 0, 0.30, 0.0010, 0.0020}),
                          [](const auto& info) { return std::string(info.param.name); });
 
@@ -180,13 +181,48 @@ TEST(Rmls, ClumpsOfSparseOutliersAroundASmallObjectAreNotTakenForSurface) {
   p.step = 0.005;
   const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
   expectFilledPointsOn(*box, r, p.step);  // at the box's edges a filled point may round the corner a little
-  p.min_density_share = 0;
-  const RmlsResult unchecked = resampleRmls(fromCloud(input.cloud), p);
-  const double rms = measureAgainst(*box, r.cloud.cloud, {}, 0).rms;
-  EXPECT_LT(rms, 0.5 * measureAgainst(*box, unchecked.cloud.cloud, {}, 0).rms);
-  EXPECT_LT(rms, 0.0015);
+  EXPECT_LT(measureAgainst(*box, r.cloud.cloud, {}, 0).rms, 0.0006);
   // The surface is still covered.
   EXPECT_GT(measureAgainst(*box, r.cloud.cloud, referencePoints(*box, 0.003, 2), 2 * p.step).coverage, 0.99);
+  // The density check alone (the backing check drops most clumps' projections too).
+  p.min_backing = 0;
+  const double density_checked = measureAgainst(*box, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0).rms;
+  p.min_density_share = 0;
+  const double unchecked = measureAgainst(*box, resampleRmls(fromCloud(input.cloud), p).cloud.cloud, {}, 0).rms;
+  EXPECT_LT(density_checked, 0.5 * unchecked);
+  EXPECT_LT(density_checked, 0.0015);
+}
+
+// Cells that only a cluster of outliers occupies, off an edge of the box, give guesses whose
+// WRANSAC plane is the cluster's or a chamfer across the edge: no projection of the faces round
+// them continues it. Measured on this input: RMS 0.58 mm with them, 0.42 mm without.
+TEST(Rmls, DropsProjectionsThatNoSurfaceRoundThemBacks) {
+  const auto box = sim::makeMeshSurface(sim::readMeshStanding(test::sharedData("meshes/box/003_cracker_box.obj")), "box");
+  const SampledSurface input = sampled(*box, 0.001, 0.30);
+  RmlsParams p = atStep5mm();
+  const RmlsResult backed = resampleRmls(fromCloud(input.cloud), p);
+  p.min_backing = 0;
+  const RmlsResult unchecked = resampleRmls(fromCloud(input.cloud), p);
+  EXPECT_GT(backed.unbacked, 0u);
+  EXPECT_EQ(unchecked.unbacked, 0u);
+  const std::vector<Eigen::Vector3d> reference = referencePoints(*box, 0.003, 2);
+  const SurfaceError e = measureAgainst(*box, backed.cloud.cloud, reference, 2 * p.step);
+  EXPECT_LT(e.rms, 0.8 * measureAgainst(*box, unchecked.cloud.cloud, {}, 0).rms);
+  EXPECT_GT(e.coverage, 0.99);
+}
+
+// Upsampling (a step finer than the spacing) leaves occupied cells steps apart: the backing is
+// sought within two of the projections' typical spacings (the fourth nearest's distance), not
+// two steps, so the surface keeps its points. Taken as the nearest projection's distance, about
+// half as far in a random sampling, the spacing let 1,441 of the 5,521 here go.
+TEST(Rmls, BackingKeepsTheSurfaceWhenUpsampling) {
+  const auto plane = makePlanePatch(0.15);
+  const SampledSurface input = sampled(*plane, 0.002);
+  RmlsParams p;
+  p.step = 0.001;  // half the 2 mm spacing
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), p);
+  EXPECT_LT(double(r.unbacked), 0.01 * double(r.grid_points));
+  EXPECT_GT(measureAgainst(*plane, r.cloud.cloud, referencePoints(*plane, 0.003, 2), 2 * p.step).coverage, 0.98);
 }
 
 TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
