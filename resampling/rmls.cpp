@@ -623,17 +623,11 @@ constexpr double kBackingCos = 0.9;
 // the fourth nearest point lies about the mean spacing away (when upsampling, occupied cells lie
 // as far apart as the input's points), where the nearest lies only half as far.
 double typicalSpacing(const KnnIndex& index, double step, int threads) {
-  constexpr std::size_t kNeighbours = 5;  // itself and four others
-  const Cloud& points = index.cloud();
-  std::vector<double> fourth(points.size(), 0.0);
-  const std::int64_t n = static_cast<std::int64_t>(points.size());
-#pragma omp parallel for num_threads(threadCount(threads)) schedule(dynamic, 256)
-  for (std::int64_t a = 0; a < n; ++a) {
-    std::uint32_t idx[kNeighbours];
-    float sq[kNeighbours];
-    const std::size_t found = index.nearest(points[a].getVector3fMap(), kNeighbours, idx, sq);
-    fourth[a] = found > 1 ? std::sqrt(double(sq[found - 1])) : 0.0;
-  }
+  std::vector<double> fourth(index.size(), 0.0);
+  forEachNeighbourhood(index, 5, 0, threads, "RMLS backing spacing",
+                       [&fourth](std::size_t i, const std::uint32_t*, const float* sq, std::size_t n) {
+                         if (n > 1) fourth[i] = std::sqrt(double(*std::max_element(sq, sq + n)));
+                       });
   return std::max(step, median(std::move(fourth)));
 }
 
@@ -654,24 +648,17 @@ std::vector<double> backingOffsets(const std::vector<Projection>& projections, d
   if (points.size() < 2) return offsets;
   const KnnIndex index(points, p.threads);
   const float reach = static_cast<float>(p.backing_spacings * typicalSpacing(index, step, p.threads));
-  const std::int64_t n = static_cast<std::int64_t>(points.size());
-#pragma omp parallel num_threads(threadCount(p.threads))
-  {
-    std::vector<std::uint32_t> idx;
-    std::vector<float> sq;
-    std::vector<double> off_plane;
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t a = 0; a < n; ++a) {
-      const Projection& pa = projections[which[a]];
-      index.withinRadius(points[a].getVector3fMap(), reach, idx, sq, false);
-      off_plane.clear();
-      for (std::uint32_t b : idx) {
-        const Projection& pb = projections[which[b]];
-        if (b != std::uint32_t(a) && std::abs(pb.normal.dot(pa.normal)) >= kBackingCos) off_plane.push_back(std::abs(pb.normal.dot(pa.point - pb.point)));
-      }
-      if (off_plane.size() >= std::size_t(p.min_backing)) offsets[which[a]] = median(std::move(off_plane));
-    }
-  }
+  forEachNeighbourhood(index, 0, reach, p.threads, "RMLS backing",
+                       [&](std::size_t a, const std::uint32_t* idx, const float*, std::size_t n) {
+                         const Projection& pa = projections[which[a]];
+                         std::vector<double> off_plane;
+                         for (std::size_t k = 0; k < n; ++k) {
+                           const Projection& pb = projections[which[idx[k]]];
+                           if (idx[k] != a && std::abs(pb.normal.dot(pa.normal)) >= kBackingCos)
+                             off_plane.push_back(std::abs(pb.normal.dot(pa.point - pb.point)));
+                         }
+                         if (off_plane.size() >= std::size_t(p.min_backing)) offsets[which[a]] = median(std::move(off_plane));
+                       });
   return offsets;
 }
 
