@@ -93,7 +93,7 @@ struct RmlsResult {
   CloudData cloud;            // xyz, normals, curvature, and colour when the input has it
   std::size_t grid_points = 0;   // initial guesses from occupied cells
   std::size_t hole_points = 0;   // guesses added by hole filling
-  std::size_t dropped = 0;       // guesses without a usable neighbourhood
+  std::size_t dropped = 0;       // guesses without a usable neighbourhood, or unbacked
   std::size_t unbacked = 0;      // guesses dropped as no surface round them backs their projection (also in `dropped`)
   std::size_t merged = 0;        // guesses merged into another's point (the same surface in the same cell)
   double h = 0;                  // metres
