@@ -617,6 +617,8 @@ void capBand(double cap, Settings& s) {
 
 // Projections with normals this close (25 degrees) share an orientation: one may back the other.
 constexpr double kBackingCos = 0.9;
+// Projections at more than this angle (45 degrees) to another lie on another surface.
+constexpr double kSeparatingCos = 0.7;
 
 // The projections' typical spacing, at least `step`: the median distance to the fourth nearest
 // other one. On the grid a cell's four edge neighbours lie a step away; in a random sampling
@@ -631,10 +633,32 @@ double typicalSpacing(const KnnIndex& index, double step, int threads) {
   return std::max(step, median(std::move(fourth)));
 }
 
-// Each ok projection's median distance to the tangent planes of the projections within
-// `backing_spacings` typical spacings that share its orientation; -1 for those with fewer than
-// `min_backing` of them (and the not ok).
-std::vector<double> backingOffsets(const std::vector<Projection>& projections, double step, const RmlsParams& p) {
+// How well the projections round a projection back it (see the header, step 6).
+struct Backing {
+  double offset = -1;      // median distance to the tangent planes of the backers; -1: too few backers
+  double separation = 0;   // how far beyond another surface's tangent plane it lies from its backers
+};
+
+// How far `p` lies beyond the tangent plane of one of `walls` (projections of other orientations
+// round it) that has at least three quarters of `backers` on its other side: a projection that
+// continues a surface past the edge where another surface meets it (a cluster off the side of a
+// can near its rim lies in the band of the lid's plane, which its projection then extends).
+double separationFrom(const Projection& p, const std::vector<const Projection*>& backers, const std::vector<const Projection*>& walls) {
+  double separation = 0;
+  for (const Projection* wall : walls) {
+    const double side = wall->normal.dot(p.point - wall->point);
+    std::size_t opposite = 0;
+    for (const Projection* b : backers)
+      if (wall->normal.dot(b->point - wall->point) * side < 0) ++opposite;
+    if (4 * opposite >= 3 * backers.size()) separation = std::max(separation, std::abs(side));
+  }
+  return separation;
+}
+
+// The backing of each ok projection by the projections within `backing_spacings` typical
+// spacings: those that share its orientation back it, those at more than 45 degrees to it may
+// separate it from them.
+std::vector<Backing> backingOf(const std::vector<Projection>& projections, double step, const RmlsParams& p) {
   Cloud points;
   std::vector<std::uint32_t> which;
   for (std::size_t i = 0; i < projections.size(); ++i)
@@ -644,36 +668,46 @@ std::vector<double> backingOffsets(const std::vector<Projection>& projections, d
       points.push_back(q);
       which.push_back(static_cast<std::uint32_t>(i));
     }
-  std::vector<double> offsets(projections.size(), -1.0);
-  if (points.size() < 2) return offsets;
+  std::vector<Backing> backing(projections.size());
+  if (points.size() < 2) return backing;
   const KnnIndex index(points, p.threads);
   const float reach = static_cast<float>(p.backing_spacings * typicalSpacing(index, step, p.threads));
   forEachNeighbourhood(index, 0, reach, p.threads, "RMLS backing",
                        [&](std::size_t a, const std::uint32_t* idx, const float*, std::size_t n) {
                          const Projection& pa = projections[which[a]];
                          std::vector<double> off_plane;
+                         std::vector<const Projection*> backers, walls;
                          for (std::size_t k = 0; k < n; ++k) {
+                           if (idx[k] == a) continue;
                            const Projection& pb = projections[which[idx[k]]];
-                           if (idx[k] != a && std::abs(pb.normal.dot(pa.normal)) >= kBackingCos)
+                           const double cos = std::abs(pb.normal.dot(pa.normal));
+                           if (cos >= kBackingCos) {
                              off_plane.push_back(std::abs(pb.normal.dot(pa.point - pb.point)));
+                             backers.push_back(&pb);
+                           } else if (cos < kSeparatingCos) {
+                             walls.push_back(&pb);
+                           }
                          }
-                         if (off_plane.size() >= std::size_t(p.min_backing)) offsets[which[a]] = median(std::move(off_plane));
+                         if (backers.size() < std::size_t(p.min_backing)) return;
+                         backing[which[a]] = {median(std::move(off_plane)), separationFrom(pa, backers, walls)};
                        });
-  return offsets;
+  return backing;
 }
 
-// Drops the projections that the projections around them do not back (see the header, step 6);
-// returns how many.
+// Drops the projections that the projections around them do not back (see the header, step 6):
+// too few backers, off their tangent planes, or beyond another surface's from them; returns how many.
 std::size_t dropUnbacked(std::vector<Projection>& projections, double step, const RmlsParams& p) {
-  const std::vector<double> offsets = backingOffsets(projections, step, p);
-  std::vector<double> backed;
-  for (double o : offsets)
-    if (o >= 0) backed.push_back(o);
-  const double limit = p.max_backing_offset > 0 && !backed.empty() ? p.max_backing_offset * median(std::move(backed))
-                                                                   : std::numeric_limits<double>::infinity();
+  const std::vector<Backing> backing = backingOf(projections, step, p);
+  std::vector<double> offsets;
+  for (const Backing& b : backing)
+    if (b.offset >= 0) offsets.push_back(b.offset);
+  const double limit = p.max_backing_offset > 0 && !offsets.empty() ? p.max_backing_offset * median(std::move(offsets))
+                                                                    : std::numeric_limits<double>::infinity();
   std::size_t dropped = 0;
-  for (std::size_t i = 0; i < projections.size(); ++i)
-    if (projections[i].ok && !(offsets[i] >= 0 && offsets[i] <= limit)) projections[i].ok = false, ++dropped;
+  for (std::size_t i = 0; i < projections.size(); ++i) {
+    const Backing& b = backing[i];
+    if (projections[i].ok && !(b.offset >= 0 && b.offset <= limit && b.separation <= limit)) projections[i].ok = false, ++dropped;
+  }
   return dropped;
 }
 

@@ -38,10 +38,13 @@
 // 6. A projection must be backed by the projections around it, within `backing_spacings` of
 //    their typical spacing (a step on the grid, the input's spacing when upsampling): at least
 //    `min_backing` of them with normals within 25 degrees of its own, and it on their tangent
-//    planes, within `max_backing_offset` times the cloud's median of that offset. A guess in a
-//    cell that only outliers occupy (a cluster off an edge, a clump of sparse outliers) can find
-//    a plane of its own there, the cluster's or a chamfer across the edge, which no surface
-//    round it continues; such projections are dropped.
+//    planes, within `max_backing_offset` times the cloud's median of that offset; nor may it lie
+//    farther than that beyond the tangent plane of a projection of another surface (more than 45
+//    degrees off) that has most of its backers on the other side. A guess in a cell that only
+//    outliers occupy (a cluster off an edge, a clump of sparse outliers) can find a plane of its
+//    own there, the cluster's or a chamfer across the edge, which no surface round it
+//    continues, or a surface's plane extended past the edge where another surface meets it;
+//    such projections are dropped.
 // 7. Guesses of neighbouring cells that land on the same surface in the same cell (a noisy
 //    surface spreads over two cells across) become one point, their mean: the output keeps one
 //    point per cell, and the two, each pulled towards the points of its own cell, even out.

@@ -195,7 +195,7 @@ TEST(Rmls, ClumpsOfSparseOutliersAroundASmallObjectAreNotTakenForSurface) {
 
 // Cells that only a cluster of outliers occupies, off an edge of the box, give guesses whose
 // WRANSAC plane is the cluster's or a chamfer across the edge: no projection of the faces round
-// them continues it. Measured on this input: RMS 0.58 mm with them, 0.42 mm without.
+// them continues it. Measured on this input: RMS 0.58 mm with them, 0.41 mm without.
 TEST(Rmls, DropsProjectionsThatNoSurfaceRoundThemBacks) {
   const auto box = sim::makeMeshSurface(sim::readMeshStanding(test::sharedData("meshes/box/003_cracker_box.obj")), "box");
   const SampledSurface input = sampled(*box, 0.001, 0.30);
@@ -209,6 +209,18 @@ TEST(Rmls, DropsProjectionsThatNoSurfaceRoundThemBacks) {
   const SurfaceError e = measureAgainst(*box, backed.cloud.cloud, reference, 2 * p.step);
   EXPECT_LT(e.rms, 0.8 * measureAgainst(*box, unchecked.cloud.cloud, {}, 0).rms);
   EXPECT_GT(e.coverage, 0.99);
+}
+
+// Clusters off a can's side wall next to its rims lie in the band of the lid's and the bottom's
+// planes, and their projections extend those planes past the wall; the lid's projections back
+// them, but the wall's tangent planes separate them from those backers. RMS 0.575 mm when only
+// the backers' tangent planes were checked, 0.642 with the offsets not checked at all.
+TEST(Rmls, DoesNotExtendALidPastTheWallItMeets) {
+  const auto can = sim::makeMeshSurface(sim::readMeshStanding(test::sharedData("meshes/can/005_tomato_soup_can.obj")), "can");
+  const SampledSurface input = sampled(*can, 0.001, 0.30);
+  const RmlsResult r = resampleRmls(fromCloud(input.cloud), atStep5mm());
+  EXPECT_LT(measureAgainst(*can, r.cloud.cloud, {}, 0).rms, 0.00056);
+  EXPECT_GT(measureAgainst(*can, r.cloud.cloud, referencePoints(*can, 0.003, 2), 0.01).coverage, 0.99);
 }
 
 // Upsampling (a step finer than the spacing) leaves occupied cells steps apart: the backing is
