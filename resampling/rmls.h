@@ -84,7 +84,7 @@ struct RmlsParams {
   double max_move_steps = 1.5;      // a guess moved farther (in steps) onto its surface is dropped
   double backing_spacings = 2.0;    // a projection's backing: the projections within this many of their typical spacings ...
   int min_backing = 3;              // ... of which at least this many share its orientation (fewer: dropped; 0: no backing check) ...
-  double max_backing_offset = 3.0;  // ... and it lies on their tangent planes within this many times the cloud's median (0: no check)
+  double max_backing_offset = 3.0;  // ... and it lies on their tangent planes, and no farther beyond another surface's from them, within this many times the cloud's median (0: neither checked)
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
   int ransac_max_iterations = 100;
