@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
+#include <vector>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -30,7 +32,9 @@
 
 namespace {
 constexpr const char* kUsage =
-    "build/bench/bench_segmentation [--seeds 20] [--views 8] [--threads 2]\n";
+    "build/bench/bench_segmentation [--seeds 20] [--seed-list 3,5,...] [--views 8] [--threads 2] [--keep DIR]\n"
+    "  --seed-list: only these seeds (instead of 1..--seeds)\n"
+    "  --keep DIR: keep each seed's session, segments.json and scores.json in DIR/SEED\n";
 
 using namespace kitchenmap;
 namespace fs = std::filesystem;
@@ -79,6 +83,14 @@ sim::SimulationParams sessionFor(std::uint64_t seed, int views) {
   return p;
 }
 
+// "3,5,7" -> {3, 5, 7}.
+std::vector<std::uint64_t> seedList(const std::string& text) {
+  std::vector<std::uint64_t> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stoull(item));
+  return out;
+}
+
 // One plane in the whole model: ours against PCL's, time and inliers.
 void comparePlaneFits(const Cloud& cloud, std::uint64_t seed) {
   std::vector<Eigen::Vector3d> xyz;
@@ -116,15 +128,22 @@ void comparePlaneFits(const Cloud& cloud, std::uint64_t seed) {
 int main(int argc, char** argv) {
   if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
   int seeds = 20, views = 8, threads = 2;
+  std::vector<std::uint64_t> seed_list;
+  std::string keep;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--seed-list")) seed_list = seedList(argv[i + 1]);
     if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
   }
-  const std::string root = (fs::temp_directory_path() / "kitchenmap_bench_segmentation").string();
-  std::printf("environment modelling on %d simulated kitchens (%d views per state, true poses), %d threads\n", seeds, views, threads);
+  if (seed_list.empty())
+    for (int seed = 1; seed <= seeds; ++seed) seed_list.push_back(std::uint64_t(seed));
+  const std::string root = keep.empty() ? (fs::temp_directory_path() / "kitchenmap_bench_segmentation").string() : keep;
+  std::printf("environment modelling on %zu simulated kitchens (%d views per state, true poses), %d threads\n", seed_list.size(),
+              views, threads);
   std::map<std::string, Totals> totals;
-  for (std::uint64_t seed = 1; seed <= std::uint64_t(seeds); ++seed) {
+  for (const std::uint64_t seed : seed_list) {
     const sim::SimulationParams p = sessionFor(seed, views);
     const std::string dir = root + "/" + std::to_string(seed);
     sim::simulateSession(p, dir);
@@ -138,7 +157,8 @@ int main(int argc, char** argv) {
     EnvironmentModel m;
     const double seconds = bench::secondsOf([&] { m = modelEnvironment(merged.model, params, &*merged.open_model); });
     const nlohmann::json truth = nlohmann::json::parse(std::ifstream(dir + "/ground_truth.json"));
-    const nlohmann::json s = sim::evaluateMap(truth, environmentDocument(m, {dir, seed, {}}), "segments");
+    const nlohmann::json document = environmentDocument(m, {dir, seed, {}});
+    const nlohmann::json s = sim::evaluateMap(truth, document, "segments");
     const std::string sensor = p.sensor.kind == sim::SensorKind::Laser ? "laser" : p.sensor.color ? "camera" : "camera-bw";
     std::printf("  seed %2llu %-9s %d units  %8zu points  %.2f s  fronts %2d seen %2d matched %2d mapped  recall %.2f precision %.2f  "
                 "corner %.1f cm  door/drawer %.2f  opened %d articulation %.2f  table height error %.1f mm  "
@@ -154,10 +174,15 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     totals[p.sensor.kind == sim::SensorKind::Laser ? "laser" : "camera"].add(s);
     totals["all"].add(s);
-    fs::remove_all(dir);
+    if (keep.empty()) {
+      fs::remove_all(dir);
+    } else {
+      std::ofstream(dir + "/segments.json") << document.dump(1);
+      std::ofstream(dir + "/scores.json") << s.dump(1);
+    }
   }
   std::printf("totals (recall over the fronts the scans saw at least half of)\n");
   for (const auto& [label, t] : totals) t.print(label.c_str());
-  fs::remove_all(root);
+  if (keep.empty()) fs::remove_all(root);
   return 0;
 }
