@@ -1,6 +1,7 @@
 #include "segmentation/fronts.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <iterator>
 #include <numeric>
@@ -378,6 +379,15 @@ double typicalOnCountAround(const PlaneImage& im, const Region& r, int width) {
   return counts.empty() ? 0.0 : double(median(std::move(counts)));
 }
 
+// How many scans saw the plane in the ring `width` cells wide around `r`.
+int scansAround(const PlaneImage& im, const Region& r, int width) {
+  std::uint64_t seen = 0;
+  forEachCellAround(im, r, width, [&](int c) {
+    for (std::uint64_t v : im.on_views[c]) seen |= v;
+  });
+  return int(std::bitset<64>(seen).count());
+}
+
 // How many scans a set of points stands for, each weighed by its share of them (the inverse
 // Simpson index: k scans alike give k; one scan, and a few points that other scans' noise put
 // beside its own, about 1). `views`: the scans behind each point.
@@ -424,14 +434,16 @@ StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const st
 // Whether the standing points of a group spanning `r` are a handle's face, seen whole: as many as
 // the plane's typical cell around it (`typical` points) holds over `min_handle_area` (noise's tail
 // stands out in a few points), standing no farther out than `handle_standoff` (their median; what
-// stands farther is another panel in front), and, where the scans are known, in at least half as
-// many scans' worth of points as show the plane around it (dust, a reflection or something that
-// moved stands in front of a front in one scan of several; a scan that saw the plane there only
-// in a few points, from far off or at a slant, would hardly have seen the handle either). It must
-// also stand out in more than one scan's worth of points wherever more than one scan's worth show
-// the plane around (one and a half), and a group `smaller_than_a_knob` wherever any second scan
-// does: one scan's cluster of dust or its noise's tail, and the other scans' noise beside it,
-// pass for half of two.
+// stands farther is another panel in front), and, where the scans are known, from most of the
+// scans that saw the plane around it (dust, a reflection or something that moved stands in front
+// of a front in one scan of several). Or, where it stands out in more than one scan's worth of
+// points, in at least half as many scans' worth as show the plane around it, counted alike: a
+// scan that saw the plane there only in a few points, from far off or at a slant (a wall cabinet
+// seen from below), would hardly have seen the handle either. (Counted so, one scan's noise's
+// tail passed where three scans saw the plane round it in two scans' worth.) A group
+// `smaller_than_a_knob` must also stand out in more than one scan's worth of points wherever more
+// than one scan saw the plane around: with two scans around, one scan's cluster of dust and the
+// other's noise beside it pass for half.
 bool showsAHandlesFace(const PlaneImage& im, const Region& r, bool smaller_than_a_knob, const StandingPoints& standing,
                        double typical, const FrontParams& p) {
   constexpr double kMoreThanOneScan = 1.5;
@@ -439,10 +451,10 @@ bool showsAHandlesFace(const PlaneImage& im, const Region& r, bool smaller_than_
   const double least = p.min_handle_area / (im.cell * im.cell) * typical;
   if (n == 0 || n < least || median(standing.offsets) > p.handle_standoff) return false;
   if (standing.views.empty()) return true;
-  const double around = scansWorthAround(im, r, 4);
+  const int around = scansAround(im, r, 4);
   const double scans = effectiveScans(standing.views);
-  if (scans < kMoreThanOneScan && (around >= kMoreThanOneScan || (smaller_than_a_knob && around > 1))) return false;
-  return scans >= 0.5 * around;
+  if (smaller_than_a_knob && around > 1 && scans < kMoreThanOneScan) return false;
+  return scans >= 0.5 * around || (scans >= kMoreThanOneScan && scans >= 0.5 * scansWorthAround(im, r, 4));
 }
 
 // A group's cells at the sampling around it: `dense` where nearly every cell holds the two points

@@ -189,15 +189,17 @@ TEST(Fronts, AClusterOfDustAsSmallAsAKnobThatOneOfTwoScansSawIsNoHandle) {
 }
 
 TEST(Fronts, AHandleIsWeighedAgainstTheScansWorthOfPlaneAroundIt) {
-  // The row of the tests above, which one scan saw whole and three more only here and there
-  // (each in one plane point of 15: from far off, at a slant) and never on the handles. The
-  // handles' points are one scan's, as are most of the plane's around them: counted against the
-  // four scans that saw the plane at all, no bar would be a handle.
+  // The row of the tests above, which two scans saw whole and four more only here and there
+  // (together in one plane point of 15: from far off, at a slant) and never on the handles. The
+  // handles' points are two scans', as are most of the plane's round them: counted against the
+  // six scans that saw the plane at all, no bar would be a handle.
   const Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
-  std::vector<std::uint64_t> views(cloud.size(), 1);
+  std::vector<std::uint64_t> views(cloud.size());
   Random random(7, 0);
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (cloud[i].y == 0.0f && random.uniform() < 1.0 / 15) views[i] |= std::uint64_t(1) << (1 + i % 3);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    views[i] = std::uint64_t(1) << (i % 2);
+    if (cloud[i].y == 0.0f && random.uniform() < 1.0 / 15) views[i] |= std::uint64_t(1) << (2 + i % 4);
+  }
   ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(frontsOfRow(cloud, views)));
 }
 
