@@ -74,7 +74,7 @@ struct PlaneImage {
   std::vector<int> beyond;                         // points from the handle depth out to twice it
   std::vector<std::pair<std::uint32_t, int>> members;  // (model point, cell) of each of those points
   std::vector<std::pair<int, Eigen::Vector3f>> surface_colours;  // (cell, rgb) of each point counted in `on`
-  std::vector<std::vector<std::uint64_t>> on_views;  // per cell: the scans behind each of its points in `on` (when known)
+  std::vector<std::uint64_t> on_views;             // per cell: the scans behind its points in `on` (when known)
 
   int index(int s, int t) const { return t * width + s; }
   bool inside(int s, int t) const { return s >= 0 && t >= 0 && s < width && t < height; }
@@ -114,7 +114,7 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
   const std::size_t cells = std::size_t(im.width) * std::size_t(im.height);
   im.on.assign(cells, 0), im.behind.assign(cells, 0), im.front_count.assign(cells, 0), im.front_offset.assign(cells, 0);
   im.beyond.assign(cells, 0);
-  if (!views.empty()) im.on_views.assign(cells, {});
+  if (!views.empty()) im.on_views.assign(cells, 0);
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d q = position(cloud, i) - im.origin;
     const double off = im.normal.dot(q);
@@ -139,7 +139,7 @@ PlaneImage imageOf(const Cloud& cloud, const PlanePiece& piece, const FrontParam
     if (off <= im.band && !(n.allFinite() && std::abs(n.dot(im.normal)) < std::cos(45 * M_PI / 180))) {
       ++im.on[c];
       im.surface_colours.push_back({c, cloud[i].getRGBVector3i().cast<float>()});
-      if (!views.empty()) im.on_views[c].push_back(views[i]);
+      if (!views.empty()) im.on_views[c] |= views[i];
     }
   }
   return im;
@@ -382,9 +382,7 @@ double typicalOnCountAround(const PlaneImage& im, const Region& r, int width) {
 // How many scans saw the plane in the ring `width` cells wide around `r`.
 int scansAround(const PlaneImage& im, const Region& r, int width) {
   std::uint64_t seen = 0;
-  forEachCellAround(im, r, width, [&](int c) {
-    for (std::uint64_t v : im.on_views[c]) seen |= v;
-  });
+  forEachCellAround(im, r, width, [&](int c) { seen |= im.on_views[c]; });
   return int(std::bitset<64>(seen).count());
 }
 
@@ -398,15 +396,6 @@ double effectiveScans(const std::vector<std::uint64_t>& views) {
   double sum = 0, sum_of_squares = 0;
   for (double n : points_of) sum += n, sum_of_squares += n * n;
   return sum_of_squares > 0 ? sum * sum / sum_of_squares : 0;
-}
-
-// How many scans' worth of points show the plane in the ring `width` cells wide around `r`, by
-// the same measure: a scan that saw the ring only in a corner, or at a slant in a few points,
-// counts for as little as it would on a handle inside it.
-double scansWorthAround(const PlaneImage& im, const Region& r, int width) {
-  std::vector<std::uint64_t> views;
-  forEachCellAround(im, r, width, [&](int c) { views.insert(views.end(), im.on_views[c].begin(), im.on_views[c].end()); });
-  return effectiveScans(views);
 }
 
 // The points of a group of cells that stand out of the plane by `height`: their sum, how far
@@ -436,14 +425,9 @@ StandingPoints standingPoints(const PlaneImage& im, const Cloud& cloud, const st
 // stands out in a few points), standing no farther out than `handle_standoff` (their median; what
 // stands farther is another panel in front), and, where the scans are known, from most of the
 // scans that saw the plane around it (dust, a reflection or something that moved stands in front
-// of a front in one scan of several). Or, where it stands out in more than one scan's worth of
-// points, in at least half as many scans' worth as show the plane around it, counted alike: a
-// scan that saw the plane there only in a few points, from far off or at a slant (a wall cabinet
-// seen from below), would hardly have seen the handle either. (Counted so, one scan's noise's
-// tail passed where three scans saw the plane round it in two scans' worth.) A group
-// `smaller_than_a_knob` must also stand out in more than one scan's worth of points wherever more
-// than one scan saw the plane around: with two scans around, one scan's cluster of dust and the
-// other's noise beside it pass for half.
+// of a front in one scan of several). A group `smaller_than_a_knob` must also stand out in more
+// than one scan's worth of points wherever more than one scan saw the plane around: with two
+// scans around, one scan's cluster of dust and the other's noise beside it pass for half.
 bool showsAHandlesFace(const PlaneImage& im, const Region& r, bool smaller_than_a_knob, const StandingPoints& standing,
                        double typical, const FrontParams& p) {
   constexpr double kMoreThanOneScan = 1.5;
@@ -454,7 +438,7 @@ bool showsAHandlesFace(const PlaneImage& im, const Region& r, bool smaller_than_
   const int around = scansAround(im, r, 4);
   const double scans = effectiveScans(standing.views);
   if (smaller_than_a_knob && around > 1 && scans < kMoreThanOneScan) return false;
-  return scans >= 0.5 * around || (scans >= kMoreThanOneScan && scans >= 0.5 * scansWorthAround(im, r, 4));
+  return scans >= 0.5 * around;
 }
 
 // A group's cells at the sampling around it: `dense` where nearly every cell holds the two points

@@ -188,21 +188,6 @@ TEST(Fronts, AClusterOfDustAsSmallAsAKnobThatOneOfTwoScansSawIsNoHandle) {
   expectDustOneScanSawIsNoHandle(2, 0.008, 0.205, 0.305);
 }
 
-TEST(Fronts, AHandleIsWeighedAgainstTheScansWorthOfPlaneAroundIt) {
-  // The row of the tests above, which two scans saw whole and four more only here and there
-  // (together in one plane point of 15: from far off, at a slant) and never on the handles. The
-  // handles' points are two scans', as are most of the plane's round them: counted against the
-  // six scans that saw the plane at all, no bar would be a handle.
-  const Cloud cloud = frontRowWithHandles(kDoorsAndDrawersBars);
-  std::vector<std::uint64_t> views(cloud.size());
-  Random random(7, 0);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    views[i] = std::uint64_t(1) << (i % 2);
-    if (cloud[i].y == 0.0f && random.uniform() < 1.0 / 15) views[i] |= std::uint64_t(1) << (2 + i % 4);
-  }
-  ASSERT_NO_FATAL_FAILURE(expectDoorsAndDrawers(frontsOfRow(cloud, views)));
-}
-
 // Two doors (0-0.4 and 0.4-0.8 m) hinged at their shared edge, their vertical bars near the
 // row's ends at different heights. Handles alone read them as one 0.8 m column of two stacked
 // fronts (each bar near a side edge), which explains them as well with one cut fewer. A sensor
