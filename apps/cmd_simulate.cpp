@@ -43,10 +43,10 @@ void addSimulateCommand(CLI::App& app, Run& run) {
   sub->add_option("-o,--out", o->out, "Session directory to write")->required();
   sub->add_option("--views", p.views, "Sensor poses on the path (3-32)")->capture_default_str()->check(CLI::Range(1, 64));
   sub->add_flag("--hide-poses", p.hide_poses, "Write sensor_pose null (poses unknown to the mapper)");
-  sub->add_flag("--laser", o->laser, "A tilting laser (colourless, 100 x 60 degrees) instead of the RGB-D camera");
+  sub->add_flag("--laser", o->laser, "A tilting laser (colourless, 100 x 120 degrees) instead of the RGB-D camera");
   sub->add_flag("--no-color", o->no_color, "Colourless points");
   sub->add_option("--columns", o->columns, "Rays per row (camera default 640, laser 500)");
-  sub->add_option("--rows", o->rows, "Rows of rays (camera default 480, laser 300)");
+  sub->add_option("--rows", o->rows, "Rows of rays (camera default 480, laser 600)");
   sub->add_option("--open", o->open, "Fronts to open in a second pass (indices, e.g. 0,3): scans of state open");
   sub->add_option("--units", p.kitchen.base_units, "Base cabinet units in the row")->capture_default_str()->check(CLI::Range(1, 12));
   sub->add_option("--objects", p.kitchen.objects, "Objects on the table and counter (0-8)")->capture_default_str()->check(CLI::Range(0, 8));

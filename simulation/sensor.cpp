@@ -42,9 +42,13 @@ SensorParams laserSensor() {
   SensorParams p;
   p.kind = SensorKind::Laser;
   p.columns = 500;
-  p.rows = 300;
+  // The tilt sweeps 120 degrees in lines 0.2 degrees apart: from the path's poses (1.2-1.6 m
+  // high, looking 25-35 degrees down, 2.0-2.2 m before the base row) it reaches from the floor
+  // in front of the row up past the wall cabinets' tops at 2.15 m. A 60 degree sweep ended at
+  // 1.90-2.05 m there, so no scan saw those fronts whole.
+  p.rows = 600;
   p.horizontal_fov_deg = 100;
-  p.vertical_fov_deg = 60;
+  p.vertical_fov_deg = 120;
   p.max_range = 8.0;
   p.noise_base = 0.002;
   p.noise_quadratic = 0.0003;

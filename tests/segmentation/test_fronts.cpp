@@ -381,15 +381,16 @@ TEST(Fronts, ASimulatedKitchenRowIsFoundWithHowItsFrontsOpen) {
   ASSERT_TRUE(s.merged.open_model.has_value());
   const EnvironmentModel m = modelEnvironment(s.merged.model, EnvironmentParams{}, &*s.merged.open_model);
   const nlohmann::json scores = sim::evaluateMap(s.truth, environmentDocument(m, {}), "segments");
-  EXPECT_GE(scores["front_recall"].get<double>(), 0.9) << scores.dump();
-  EXPECT_GE(scores["front_precision"].get<double>(), 0.75) << scores.dump();
+  // The laser's sweep reaches the wall cabinets' tops (15 fronts, all seen; corner error 2.5 cm).
+  EXPECT_GE(scores["front_recall"].get<double>(), 0.95) << scores.dump();
+  EXPECT_GE(scores["front_precision"].get<double>(), 0.95) << scores.dump();
   EXPECT_GE(scores["door_drawer_accuracy"].get<double>(), 0.95) << scores.dump();
-  EXPECT_LT(scores["corner_error"].get<double>(), 0.05) << scores.dump();
+  EXPECT_LT(scores["corner_error"].get<double>(), 0.03) << scores.dump();
   EXPECT_EQ(scores["opened_matched"].get<int>(), 4) << scores.dump();
   EXPECT_EQ(scores["opened_articulation_accuracy"].get<double>(), 1.0) << scores.dump();
   EXPECT_LT(scores["table_height_error"].get<double>(), 0.01) << scores.dump();
   // The chairs and the table's legs are obstacles; so is the shelf unit's frame where the boards
-  // that would explain it are missed (one of 7 here).
+  // that would explain it are missed (one of the 6 mapped here is no true obstacle).
   EXPECT_EQ(scores["obstacle_recall"].get<double>(), 1.0) << scores.dump();
   EXPECT_GE(scores["obstacle_precision"].get<double>(), 0.8) << scores.dump();
   // The carcasses stand 58 cm deep plus the 19 mm fronts against the back wall.
