@@ -14,7 +14,7 @@ namespace {
 struct ResampleOptions {
   std::string in, out;
   bool json = false;
-  bool no_fill_holes = false;
+  bool no_fill_holes = false, unoriented_normals = false;
   RmlsParams rmls;
   CommonOptions common;
 };
@@ -31,6 +31,8 @@ void addResampleCommand(CLI::App& app, Run& run) {
   sub->add_option("--radius", p.radius, "Neighbourhood radius in metres (0: 3 h from the data)")->capture_default_str();
   sub->add_option("--order", p.polynomial_order, "Polynomial order of the local surface (0, 1, 2)")->capture_default_str()->check(CLI::Range(0, 2));
   sub->add_flag("--no-fill-holes", o->no_fill_holes, "Do not fill holes");
+  sub->add_flag("--unoriented-normals", o->unoriented_normals,
+                "The input's normals do not face the sensors: do not fit the two sides of thin walls apart by their sign");
   sub->add_option("--max-hole-steps", p.max_hole_steps, "Widest hole to fill, in steps")->capture_default_str();
   sub->add_option("--hole-angle-gap", p.hole_angle_gap, "Largest angle gap (radians) around a filled point")->capture_default_str();
   sub->add_option("--inlier-distance", p.inlier_distance, "WRANSAC inlier band in metres (0: h / 2)")->capture_default_str();
@@ -43,6 +45,7 @@ void addResampleCommand(CLI::App& app, Run& run) {
   addCommonOptions(*sub, o->common);
   onChosen(*sub, o->common, run, [o] {
     o->rmls.fill_holes = !o->no_fill_holes;
+    o->rmls.normal_sides = !o->unoriented_normals;
     o->rmls.seed = o->common.seed;
     o->rmls.threads = o->common.threads;
     const CloudData in = readCloud(o->in);

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "core/errors.h"
 #include "core/features.h"
@@ -68,6 +69,7 @@ struct Settings {  // the parameters in normalised units
 struct Projection {
   bool ok = false;
   Eigen::Vector3d point, normal;
+  Eigen::Vector3d side = Eigen::Vector3d::Zero();  // the input normals' orientation it was fitted to (zero: any)
   double curvature = 0;
   Eigen::Vector3d rgb = Eigen::Vector3d::Zero();
 };
@@ -225,13 +227,16 @@ class LocalSurface {
 
   // The WRANSAC band of the guess's neighbourhood (0 where it has no plane), for the cloud's
   // typical band.
-  double bandAt(const Eigen::Vector3d& guess, double radius, Random& random) {
+  double bandAt(const Eigen::Vector3d& guess, const Eigen::Vector3d& side, double radius, Random& random) {
+    side_ = side;
     const WeightedPlaneFit plane = localPlane(guess, radius, random);
     return plane.ok ? plane.band : 0.0;
   }
 
-  Projection project(const Eigen::Vector3d& guess, double radius, Random& random) {
+  Projection project(const Eigen::Vector3d& guess, const Eigen::Vector3d& side, double radius, Random& random) {
     Projection out;
+    out.side = side;
+    side_ = side;
     const WeightedPlaneFit plane = localPlane(guess, radius, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
     selectPlainNeighbours(plane, radius);
@@ -267,6 +272,8 @@ class LocalSurface {
   // points isolated among the others here (sparse outliers near the plane) are left out too.
   const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
     index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
+    side_ = pr.side;
+    keepSide();
     offsets_.clear();
     if (idx_.empty()) return offsets_;
     local_density_.clear();
@@ -287,6 +294,7 @@ class LocalSurface {
   // guess's foot on that plane when the guess lies up to a step off it. Not ok with too few.
   WeightedPlaneFit localPlane(const Eigen::Vector3d& guess, double radius, Random& random) {
     index_.withinRadius(guess.cast<float>(), static_cast<float>(std::hypot(radius, s_.step)), idx_, sq_, false);
+    keepSide();
     inner_ = innerFirst(radius);
     // Fewer neighbours than a surface of min_density_share of the typical density would give: a
     // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
@@ -305,6 +313,23 @@ class LocalSurface {
       weights_[j] = std::min(1.0f, 1.0f / relative_density_[idx_[j]]) * std::exp(-offsets_[j].squaredNorm() / bandwidth_sq);
     }
     return fitPlaneWeightedRansac(offsets_.data(), weights_.data(), inner_, s_.ransac, random);
+  }
+
+  // Drops from idx_ and sq_ the neighbours whose input normals face away from side_ (more than
+  // 90 degrees off): the other side of a wall thinner than the neighbourhood. Points without a
+  // normal stay.
+  void keepSide() {
+    if (side_.isZero()) return;
+    std::size_t kept = 0;
+    for (std::size_t j = 0; j < idx_.size(); ++j) {
+      const Eigen::Vector3d n = unit_[idx_[j]].getNormalVector3fMap().cast<double>();
+      if (n.dot(side_) < 0) continue;
+      idx_[kept] = idx_[j];
+      sq_[kept] = sq_[j];
+      ++kept;
+    }
+    idx_.resize(kept);
+    sq_.resize(kept);
   }
 
   // Reorders idx_ and sq_ so that the neighbours within `radius` come first; returns their count.
@@ -391,6 +416,7 @@ class LocalSurface {
   std::vector<std::uint32_t> near_;
   std::size_t inner_ = 0;    // idx_[0..inner_) lie within the radius of the guess
   double nearest_sq_ = 0;    // squared distance from the guess to its nearest neighbour
+  Eigen::Vector3d side_ = Eigen::Vector3d::Zero();
 };
 
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
@@ -434,23 +460,63 @@ Settings settingsFor(const RmlsParams& p, const Normalisation& norm, double h_un
   return s;
 }
 
-// The occupied cells, sorted, and the centroid of each one's points.
-std::vector<CellKey> occupiedCells(const Cloud& unit, double step, std::vector<Eigen::Vector3d>& centroids) {
+// The grid's initial guesses: a cell's points' centroid, one for each side of a thin wall where
+// the input has normals.
+struct Guesses {
+  std::vector<CellKey> cells;            // sorted; a cell twice where both sides of a wall lie in it
+  std::vector<Eigen::Vector3d> centroids;
+  std::vector<Eigen::Vector3d> sides;    // the mean input normal of its points (zero without normals)
+};
+
+// The points `members` of one cell split by the orientation of their input normals along the
+// cell's principal normal direction: those facing one way, and those facing the other.
+void addCellGuesses(const Cloud& unit, CellKey key, const std::vector<std::uint32_t>& members, bool normals, Guesses& out) {
+  auto add = [&](const std::vector<std::uint32_t>& group, const Eigen::Vector3d& side) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::uint32_t i : group) sum += unit[i].getVector3fMap().cast<double>();
+    out.cells.push_back(key);
+    out.centroids.push_back(sum / double(group.size()));
+    out.sides.push_back(side);
+  };
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  if (normals)
+    for (std::uint32_t i : members) {
+      const Eigen::Vector3d n = unit[i].getNormalVector3fMap().cast<double>();
+      if (n.allFinite()) scatter += n * n.transpose();
+    }
+  if (scatter.isZero()) return add(members, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
+  std::vector<std::uint32_t> groups[2];
+  Eigen::Vector3d sums[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (std::uint32_t i : members) {
+    const Eigen::Vector3d n = unit[i].getNormalVector3fMap().cast<double>();
+    const int g = n.dot(axis) < 0 ? 1 : 0;
+    groups[g].push_back(i);
+    if (n.allFinite()) sums[g] += n;
+  }
+  const auto sideOf = [&](int g) { return sums[g].isZero() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sums[g].normalized()); };
+  if (groups[0].size() >= 2 && groups[1].size() >= 2) {
+    add(groups[0], sideOf(0));
+    add(groups[1], sideOf(1));
+  } else {
+    const int larger = groups[0].size() >= groups[1].size() ? 0 : 1;
+    add(groups[larger], sideOf(larger));
+  }
+}
+
+Guesses initialGuesses(const Cloud& unit, double step, bool normals) {
   std::vector<std::pair<CellKey, std::uint32_t>> keyed(unit.size());
   for (std::size_t i = 0; i < unit.size(); ++i)
     keyed[i] = {keyOf(cellOf(unit[i].getVector3fMap().cast<double>(), step)), static_cast<std::uint32_t>(i)};
   std::sort(keyed.begin(), keyed.end());
-  std::vector<CellKey> keys;
-  centroids.clear();
-  for (std::size_t b = 0; b < keyed.size();) {
-    std::size_t e = b;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (; e < keyed.size() && keyed[e].first == keyed[b].first; ++e) sum += unit[keyed[e].second].getVector3fMap().cast<double>();
-    keys.push_back(keyed[b].first);
-    centroids.push_back(sum / double(e - b));
-    b = e;
+  Guesses out;
+  std::vector<std::uint32_t> members;
+  for (std::size_t b = 0, e = 0; b < keyed.size(); b = e) {
+    members.clear();
+    for (e = b; e < keyed.size() && keyed[e].first == keyed[b].first; ++e) members.push_back(keyed[e].second);
+    addCellGuesses(unit, keyed[b].first, members, normals, out);
   }
-  return keys;
+  return out;
 }
 
 Eigen::Vector3d cornerOf(CellKey k, double step) { return cellOfKey(k).cast<double>().matrix() * step; }
@@ -472,17 +538,17 @@ class Resampler {
       : unit_(unit), index_(index), relative_density_(relative_density), s_(s), p_(p) {}
 
   // Projects the grid guesses of the occupied cells.
-  std::vector<Projection> projectGrid(const std::vector<CellKey>& cells, const std::vector<Eigen::Vector3d>& centroids) {
-    std::vector<Projection> out(cells.size());
-    Progress progress("RMLS projection", cells.size());
-    const std::int64_t n = static_cast<std::int64_t>(cells.size());
+  std::vector<Projection> projectGrid(const Guesses& guesses) {
+    std::vector<Projection> out(guesses.cells.size());
+    Progress progress("RMLS projection", guesses.cells.size());
+    const std::int64_t n = static_cast<std::int64_t>(guesses.cells.size());
 #pragma omp parallel num_threads(threadCount(p_.threads))
     {
       LocalSurface surface(unit_, index_, relative_density_, s_);
 #pragma omp for schedule(dynamic, 256)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, static_cast<std::uint64_t>(i));
-        out[i] = surface.project(centroids[i], s_.radius, random);
+        out[i] = surface.project(guesses.centroids[i], guesses.sides[i], s_.radius, random);
         progress.advance();
       }
     }
@@ -492,7 +558,8 @@ class Resampler {
   // The median WRANSAC band over an even sample of the grid guesses: a sixteenth of them, at
   // least 64 and at most kMaxBandSamples (a median that close needs no more, and on a small
   // cloud a full pass would cost as much as the projection).
-  double typicalBand(const std::vector<Eigen::Vector3d>& centroids) {
+  double typicalBand(const Guesses& guesses) {
+    const std::vector<Eigen::Vector3d>& centroids = guesses.centroids;
     const std::size_t samples = std::clamp(centroids.size() / 16, std::min<std::size_t>(centroids.size(), 64), kMaxBandSamples);
     const std::size_t stride = std::max<std::size_t>(1, centroids.size() / std::max<std::size_t>(1, samples));
     const std::int64_t n = static_cast<std::int64_t>((centroids.size() + stride - 1) / stride);
@@ -503,7 +570,7 @@ class Resampler {
 #pragma omp for schedule(dynamic, 16)
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, kBandStream + static_cast<std::uint64_t>(i));
-        bands[i] = surface.bandAt(centroids[i * stride], s_.radius, random);
+        bands[i] = surface.bandAt(centroids[i * stride], guesses.sides[i * stride], s_.radius, random);
       }
     }
     bands.erase(std::remove(bands.begin(), bands.end(), 0.0), bands.end());
@@ -575,7 +642,7 @@ class Resampler {
       for (std::int64_t i = 0; i < n; ++i) {
         Random random(p_.seed, (std::uint64_t(round + 1) << 40) + static_cast<std::uint64_t>(i));
         const Candidate& c = candidates[i];
-        Projection pr = surface.project(c.guess, s_.hole_radius, random);
+        Projection pr = surface.project(c.guess, c.parent->side, s_.hole_radius, random);
         // It must continue its neighbour's surface, and be surrounded by it.
         pr.ok = pr.ok && std::abs(c.parent->normal.dot(pr.point - c.parent->point)) <= 2 * s_.inlier_distance &&
                 largestAngleGap(pr.normal, surface.offsetsAlong(pr, s_.hole_radius)) <= s_.hole_angle_gap;
@@ -613,6 +680,14 @@ void capBand(double cap, Settings& s) {
   if (!(s.typical_band > 0)) return;
   s.ransac.band_max = std::min(s.ransac.band_max, cap * s.typical_band / s.inlier_distance);
   s.ransac.band_min = std::min(s.ransac.band_min, s.ransac.band_max);
+}
+
+// The cosine between two projections' normals: signed where both were fitted to one side of the
+// input's oriented normals (the two sides of a thin wall face away from each other), else of
+// the unoriented normals.
+double orientationCos(const Projection& a, const Projection& b) {
+  const double cos = a.normal.dot(b.normal);
+  return a.side.isZero() || b.side.isZero() ? std::abs(cos) : cos;
 }
 
 // Projections with normals this close (25 degrees) share an orientation: one may back the other.
@@ -680,11 +755,10 @@ std::vector<Backing> backingOf(const std::vector<Projection>& projections, doubl
                          for (std::size_t k = 0; k < n; ++k) {
                            if (idx[k] == a) continue;
                            const Projection& pb = projections[which[idx[k]]];
-                           const double cos = std::abs(pb.normal.dot(pa.normal));
-                           if (cos >= kBackingCos) {
+                           if (orientationCos(pa, pb) >= kBackingCos) {
                              off_plane.push_back(std::abs(pb.normal.dot(pa.point - pb.point)));
                              backers.push_back(&pb);
-                           } else if (cos < kSeparatingCos) {
+                           } else if (std::abs(pb.normal.dot(pa.normal)) < kSeparatingCos) {
                              walls.push_back(&pb);
                            }
                          }
@@ -716,7 +790,7 @@ constexpr double kSameSurfaceSteps = 0.5;
 constexpr double kSameSurfaceCos = 0.7;
 
 bool onSameSurface(const Projection& a, const Projection& b, double step) {
-  return std::abs(a.normal.dot(b.point - a.point)) <= kSameSurfaceSteps * step && std::abs(a.normal.dot(b.normal)) >= kSameSurfaceCos;
+  return std::abs(a.normal.dot(b.point - a.point)) <= kSameSurfaceSteps * step && orientationCos(a, b) >= kSameSurfaceCos;
 }
 
 // Projections that landed in the same cell on the same surface become one, their mean (the
@@ -796,16 +870,15 @@ RmlsResult resampleRmls(const CloudData& input, const RmlsParams& params) {
   const std::vector<float> relative_density = relativeDensities(index, density_radius, params.threads, typical_count);
   // A surface of typical density puts about typical_count (r / density_radius)^2 points within r.
   if (typical_count > 0) s.min_neighbours_per_area = params.min_density_share * typical_count / (density_radius * density_radius);
-  std::vector<Eigen::Vector3d> centroids;
-  const std::vector<CellKey> cells = occupiedCells(unit, s.step, centroids);
+  const Guesses guesses = initialGuesses(unit, s.step, input.fields.normals && params.normal_sides);
   if (params.band_cap_in_typical > 0 || params.clean_residual_share > 0)
-    s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(centroids);
+    s.typical_band = Resampler(unit, index, relative_density, s, params).typicalBand(guesses);
   if (params.band_cap_in_typical > 0) capBand(params.band_cap_in_typical, s);
   Resampler resampler(unit, index, relative_density, s, params);
-  std::vector<Projection> grid = resampler.projectGrid(cells, centroids);
+  std::vector<Projection> grid = resampler.projectGrid(guesses);
   if (params.min_backing > 0) result.unbacked = dropUnbacked(grid, s.step, params);
   result.merged = mergeSameSurface(grid, s.step);
-  const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(cells, grid) : std::vector<Projection>{};
+  const std::vector<Projection> holes = params.fill_holes ? resampler.fillHoles(guesses.cells, grid) : std::vector<Projection>{};
 
   result.cloud.fields.normals = result.cloud.fields.curvature = true;
   result.cloud.fields.color = input.fields.color;

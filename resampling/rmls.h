@@ -48,6 +48,13 @@
 // 7. Guesses of neighbouring cells that land on the same surface in the same cell (a noisy
 //    surface spreads over two cells across) become one point, their mean: the output keeps one
 //    point per cell, and the two, each pulled towards the points of its own cell, even out.
+// 8. Where the input has normals facing the sensors (`normal_sides`), the two sides of a wall
+//    thinner than the neighbourhood (a bowl's, a plate's) face away from each other, where a
+//    surface seen doubled by misregistered scans faces one way. So a cell whose points face both
+//    ways gets a guess for each side, each guess is fitted to the points facing its way only
+//    (normals within 90 degrees of its points' mean), and projections facing opposite ways
+//    neither back nor merge with each other: thin walls stay two surfaces, a doubled surface
+//    becomes one.
 #include <cstddef>
 #include <cstdint>
 
@@ -85,6 +92,7 @@ struct RmlsParams {
   double backing_spacings = 2.0;    // a projection's backing: the projections within this many of their typical spacings ...
   int min_backing = 3;              // ... of which at least this many share its orientation (fewer: dropped; 0: no backing check) ...
   double max_backing_offset = 3.0;  // ... and it lies on their tangent planes, and no farther beyond another surface's from them, within this many times the cloud's median (0: neither checked)
+  bool normal_sides = true;         // input normals face the sensors: fit each side of a thin wall apart (step 8; false: their sign means nothing)
   double ransac_confidence = 0.99;
   int ransac_min_iterations = 3;    // the confidence sets how many more are drawn
   int ransac_max_iterations = 100;

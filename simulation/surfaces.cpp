@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/knn.h"
 #include "core/statistics.h"
@@ -64,9 +65,10 @@ class Cylinder : public AnalyticSurface {
   double r_, h_;
 };
 
-Point toPoint(const Eigen::Vector3d& p) {
+Point toPoint(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
   Point q;
   q.getVector3fMap() = p.cast<float>();
+  q.getNormalVector3fMap() = n.cast<float>();
   return q;
 }
 
@@ -92,14 +94,14 @@ SampledSurface sampleSurface(const AnalyticSurface& surface, const SurfaceSampli
     hi = hi.cwiseMax(p);
     const bool in_hole = std::any_of(out.hole_centres.begin(), out.hole_centres.end(),
                                      [&](const Eigen::Vector3d& c) { return (p - c).norm() < s.hole_diameter / 2; });
-    if (!in_hole) out.cloud.push_back(toPoint(p + s.noise_stddev * r.gaussian() * n));
+    if (!in_hole) out.cloud.push_back(toPoint(p + s.noise_stddev * r.gaussian() * n, n));
   }
   out.surface_points = out.cloud.size();
   const std::size_t sparse = static_cast<std::size_t>(s.sparse_outliers * double(out.surface_points));
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.05);
   for (std::size_t i = 0; i < sparse; ++i) {
     const Eigen::Vector3d u = detail::uniformVector(r);
-    out.cloud.push_back(toPoint(lo - margin + u.cwiseProduct(hi - lo + 2 * margin)));
+    out.cloud.push_back(toPoint(lo - margin + u.cwiseProduct(hi - lo + 2 * margin), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())));
   }
   // Clusters of about 20 points, each a few millimetres off the surface along its normal.
   const std::size_t clustered = static_cast<std::size_t>(s.clustered_outliers * double(out.surface_points));
@@ -107,7 +109,7 @@ SampledSurface sampleSurface(const AnalyticSurface& surface, const SurfaceSampli
     surface.sample(r, p, n);
     const Eigen::Vector3d centre = p + s.cluster_offset * (r.uniform() < 0.5 ? -1.0 : 1.0) * n;
     for (int j = 0; j < 20 && done < clustered; ++j, ++done)
-      out.cloud.push_back(toPoint(centre + s.cluster_radius * detail::gaussianVector(r) / 2));
+      out.cloud.push_back(toPoint(centre + s.cluster_radius * detail::gaussianVector(r) / 2, n));
   }
   out.cloud.width = static_cast<std::uint32_t>(out.cloud.size());
   out.cloud.height = 1;

@@ -43,7 +43,8 @@ struct SurfaceSampling {
 };
 
 struct SampledSurface {
-  Cloud cloud;                       // the input to test a method on
+  Cloud cloud;                       // the input to test a method on; normal_x/y/z: the true normal of the
+                                     // surface sample each point comes from (NaN for sparse outliers)
   std::size_t surface_points = 0;    // the first points are surface samples, then outliers
   std::vector<Eigen::Vector3d> hole_centres;
 };

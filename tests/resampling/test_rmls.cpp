@@ -306,6 +306,67 @@ TEST(Rmls, NormalsFollowTheSurface) {
   EXPECT_GT(sum / double(r.cloud.size()), 0.998);  // within about 3.6 degrees on average
 }
 
+// Two noisy 15 cm patches 3 mm apart (less than the noise's 3 sigmas, far less than the
+// neighbourhood), the lower one's normals facing down when `thin_wall`, else up like the upper
+// one's: a board seen from both sides, or a surface seen doubled from one side.
+CloudData twoLayers(bool thin_wall) {
+  const auto plane = makePlanePatch(0.15);
+  CloudData out;
+  for (unsigned layer = 0; layer < 2; ++layer) {
+    SurfaceSampling s;
+    s.seed = layer + 1;
+    for (Point p : sampleSurface(*plane, s).cloud) {
+      p.z += 0.003f * float(layer);
+      p.normal_z = layer == 0 && thin_wall ? -1.0f : 1.0f;
+      out.cloud.push_back(p);
+    }
+  }
+  out = fromCloud(out.cloud);
+  out.fields.normals = true;
+  return out;
+}
+
+struct LayerFit {
+  double rms_to_nearest = 0;  // metres: to the nearer of the two layers
+  std::size_t lower = 0, upper = 0;  // points nearer the lower and the upper layer
+};
+
+LayerFit layerFit(const CloudData& resampled) {
+  LayerFit f;
+  for (const Point& q : resampled.cloud) {
+    const double d = std::min(std::abs(double(q.z)), std::abs(double(q.z) - 0.003));
+    f.rms_to_nearest += d * d;
+    (q.z < 0.0015f ? f.lower : f.upper) += 1;
+  }
+  f.rms_to_nearest = std::sqrt(f.rms_to_nearest / double(std::max<std::size_t>(1, resampled.size())));
+  return f;
+}
+
+// The two sides of a thin board face away from each other: each is resampled onto itself, as two
+// surfaces, where without the normals' sides both land between them.
+TEST(Rmls, KeepsTheTwoSidesOfAThinWallApartByTheirNormals) {
+  const CloudData board = twoLayers(true);
+  const double cells = (0.15 / 0.005) * (0.15 / 0.005);
+  const LayerFit sides = layerFit(resampleRmls(board, atStep5mm()).cloud);
+  EXPECT_LT(sides.rms_to_nearest, 0.0005);
+  EXPECT_GT(double(sides.lower), 0.9 * cells);
+  EXPECT_GT(double(sides.upper), 0.9 * cells);
+  RmlsParams unoriented = atStep5mm();
+  unoriented.normal_sides = false;
+  EXPECT_GT(layerFit(resampleRmls(board, unoriented).cloud).rms_to_nearest, 0.001);
+}
+
+// Misregistered scans from one side show a surface doubled, both layers facing the same way: it
+// becomes one surface between them, one point per cell.
+TEST(Rmls, MakesOneSurfaceOfASurfaceSeenDoubled) {
+  const RmlsResult r = resampleRmls(twoLayers(false), atStep5mm());
+  const double cells = (0.15 / 0.005) * (0.15 / 0.005);
+  EXPECT_LT(double(r.cloud.size()), 1.2 * cells);  // two surfaces would give twice the cells
+  double sq = 0;
+  for (const Point& q : r.cloud.cloud) sq += (double(q.z) - 0.0015) * (double(q.z) - 0.0015);
+  EXPECT_LT(std::sqrt(sq / double(r.cloud.size())), 0.0005);  // within noise of the layers' middle
+}
+
 TEST(Rmls, RejectsBadParameters) {
   const SampledSurface input = sampleSurface(*makePlanePatch(0.05), SurfaceSampling{});
   RmlsParams p;
