@@ -219,6 +219,17 @@ constexpr double kPlainBands = 3.0;
 // neighbours), taken locally as a scan's density falls with range.
 constexpr float kIsolatedDensity = 0.3f;
 
+// Input normals within this angle (45 degrees) of a fill candidate's normal face along its
+// surface; those more than 72 degrees off belong to walls of another orientation (in between:
+// neither, such as the tilted normals estimated at the rim of a hole in a thin wall, whose
+// neighbourhoods take in both sides).
+constexpr double kFacingCos = 0.7;
+constexpr double kWallCos = 0.3;
+
+// Walls that face a fill candidate from all round, with no gap over 180 degrees between them, make
+// an opening (a wall met at a concave edge faces it from one side only).
+constexpr double kOpeningGap = M_PI;
+
 // Projects guesses onto the local RMLS surface. One per thread (it keeps working memory).
 class LocalSurface {
  public:
@@ -270,11 +281,14 @@ class LocalSurface {
   // Offsets from a projected point to the input points within `radius` that lie on its tangent
   // plane (within twice the inlier band), for the hole test: outliers must not "surround" it, so
   // points isolated among the others here (sparse outliers near the plane) are left out too.
+  // Where it was fitted to one side of the input's normals, only the points facing along it
+  // count; those in the band that face it from another orientation go to wallsFacing().
   const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
     index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
     side_ = pr.side;
     keepSide();
     offsets_.clear();
+    walls_.clear();
     if (idx_.empty()) return offsets_;
     local_density_.clear();
     for (std::uint32_t j : idx_) local_density_.push_back(relative_density_[j]);
@@ -282,10 +296,21 @@ class LocalSurface {
     for (std::uint32_t j : idx_) {
       if (relative_density_[j] < isolated) continue;
       const Eigen::Vector3d d = unit_[j].getVector3fMap().cast<double>() - pr.point;
-      if (std::abs(d.dot(pr.normal)) <= 2 * s_.inlier_distance) offsets_.push_back(d);
+      if (std::abs(d.dot(pr.normal)) > 2 * s_.inlier_distance) continue;
+      const Eigen::Vector3d n = unit_[j].getNormalVector3fMap().cast<double>();
+      if (side_.isZero() || !n.allFinite() || std::abs(n.dot(pr.normal)) >= kFacingCos)
+        offsets_.push_back(d);
+      else if (std::abs(n.dot(pr.normal)) < kWallCos && n.dot(d) < 0 && d.dot(pr.normal) < 0)
+        walls_.push_back(d);
     }
     return offsets_;
   }
+
+  // The last offsetsAlong()'s input points of another orientation that face the projection from
+  // behind its surface (the side its normal turns away from): where they ring it, it lies in an
+  // opening through the material that the sensors saw into (a mug's handle), whose walls they
+  // are, not in a hole of the surface. (Walls in front of it ring the bottom of a cup.)
+  const std::vector<Eigen::Vector3d>& wallsFacing() const { return walls_; }
 
  private:
   // The guess's neighbours (idx_, offsets_): first those within `radius` (inner_, with their
@@ -416,6 +441,7 @@ class LocalSurface {
   std::vector<std::uint32_t> near_;
   std::size_t inner_ = 0;    // idx_[0..inner_) lie within the radius of the guess
   double nearest_sq_ = 0;    // squared distance from the guess to its nearest neighbour
+  std::vector<Eigen::Vector3d> walls_;
   Eigen::Vector3d side_ = Eigen::Vector3d::Zero();
 };
 
@@ -643,9 +669,10 @@ class Resampler {
         Random random(p_.seed, (std::uint64_t(round + 1) << 40) + static_cast<std::uint64_t>(i));
         const Candidate& c = candidates[i];
         Projection pr = surface.project(c.guess, c.parent->side, s_.hole_radius, random);
-        // It must continue its neighbour's surface, and be surrounded by it.
+        // It must continue its neighbour's surface, be surrounded by it, and not lie in an opening.
         pr.ok = pr.ok && std::abs(c.parent->normal.dot(pr.point - c.parent->point)) <= 2 * s_.inlier_distance &&
-                largestAngleGap(pr.normal, surface.offsetsAlong(pr, s_.hole_radius)) <= s_.hole_angle_gap;
+                largestAngleGap(pr.normal, surface.offsetsAlong(pr, s_.hole_radius)) <= s_.hole_angle_gap &&
+                largestAngleGap(pr.normal, surface.wallsFacing()) > kOpeningGap;
         out[i] = pr;
       }
     }

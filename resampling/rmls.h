@@ -12,7 +12,11 @@
 //    Hole filling adds guesses in empty cells next to occupied ones that the local surface passes
 //    through and that lie inside the surface: surrounded by input points (small largest angle
 //    gap; points isolated among their neighbours, as sparse outliers are, do not count). Rounds
-//    repeat until holes up to `max_hole_steps` across are closed.
+//    repeat until holes up to `max_hole_steps` across are closed. Where the input has oriented
+//    normals (step 8), an opening through the material is told from a hole in the data by its
+//    walls: input points behind the surface whose normals, at right angles to it, face the
+//    candidate from all round (no gap over 180 degrees) line a tunnel, such as a mug's handle,
+//    and it is left open.
 // 3. Every guess gets the input points within `radius` (3 h by default), weighted by
 //    exp(-d^2 / b^2) with b the radius: as wide as PCL's MLS at the same radius, so that
 //    noise is averaged as strongly; h sets the scale of the neighbourhood and inlier band.

@@ -1,11 +1,14 @@
 // RMLS on surfaces of known geometry: error bounds, outlier robustness, hole filling,
 // determinism.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
 
 #include "core/errors.h"
+#include "core/random.h"
 #include "resampling/rmls.h"
 #include "simulation/mesh_io.h"
 #include "simulation/mesh_surface.h"
@@ -263,6 +266,45 @@ TEST(Rmls, FillsHolesButNotBeyondTheBorder) {
   EXPECT_GT(e_with.coverage, 0.95);
   EXPECT_LT(e_with.rms, 0.001);
   expectFilledPointsOn(*sphere, with);
+}
+
+// A 15 cm board seen from above (normals up) with a hole 5 steps across at its centre; with
+// `lined`, the hole goes through the board, and the sensors saw its wall: a tube 1 cm deep below
+// the top, its normals facing the axis.
+CloudData boardWithAHole(bool lined) {
+  constexpr double kHoleRadius = 0.0125;
+  const auto plane = makePlanePatch(0.15);
+  SurfaceSampling s;
+  s.noise_stddev = 0.0005;
+  Cloud points;
+  for (const Point& p : sampleSurface(*plane, s).cloud)
+    if (std::hypot(p.x, p.y) > kHoleRadius) points.push_back(p);
+  Random random(7, 0);
+  for (int i = 0; lined && i < 250; ++i) {  // 2 mm spacing over the tube's 7.9 cm by 1 cm
+    const double a = 2 * M_PI * random.uniform(), z = -0.01 * random.uniform();
+    Point q;
+    q.getVector3fMap() = Eigen::Vector3f(float(kHoleRadius * std::cos(a)), float(kHoleRadius * std::sin(a)), float(z));
+    q.getNormalVector3fMap() = Eigen::Vector3f(-float(std::cos(a)), -float(std::sin(a)), 0.0f);
+    points.push_back(q);
+  }
+  CloudData out = fromCloud(points);
+  out.fields.normals = true;
+  return out;
+}
+
+std::size_t filledInsideTheHole(const RmlsResult& r) {
+  std::size_t inside = 0;
+  for (std::size_t i = r.cloud.size() - r.hole_points; i < r.cloud.size(); ++i)
+    inside += std::hypot(r.cloud.cloud[i].x, r.cloud.cloud[i].y) < 0.01 && std::abs(r.cloud.cloud[i].z) < 0.002;
+  return inside;
+}
+
+// A hole in the data is filled; an opening whose wall the sensors saw (a mug's handle, a hole
+// drilled through a board) is not: that wall faces the candidates from all round, behind them.
+TEST(Rmls, FillsAHoleButNotAnOpeningWhoseWallWasSeen) {
+  const std::size_t hole_cells = std::size_t(M_PI * 0.01 * 0.01 / (0.005 * 0.005));  // 12 within 1 cm
+  EXPECT_GE(filledInsideTheHole(resampleRmls(boardWithAHole(false), atStep5mm())), hole_cells * 3 / 4);
+  EXPECT_EQ(filledInsideTheHole(resampleRmls(boardWithAHole(true), atStep5mm())), 0u);
 }
 
 TEST(Rmls, DoesNotGrowPastTheRimOfAPatch) {
