@@ -10,6 +10,7 @@
 // weights) against pcl::SACSegmentation (RANSAC), both with a 1.5 cm band, 99% confidence and at
 // most 1000 iterations.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@
 
 #include "bench/timing.h"
 #include "bench/usage.h"
+#include "core/atomic_file.h"
 #include "core/random.h"
 #include "core/session.h"
 #include "core/weighted_ransac.h"
@@ -83,11 +85,14 @@ sim::SimulationParams sessionFor(std::uint64_t seed, int views) {
   return p;
 }
 
-// "3,5,7" -> {3, 5, 7}.
+// "3,5,7" -> {3, 5, 7}; empty where an item is no positive whole number.
 std::vector<std::uint64_t> seedList(const std::string& text) {
   std::vector<std::uint64_t> out;
   std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stoull(item));
+  for (std::string item; std::getline(in, item, ',');) {
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos) return {};
+    out.push_back(std::strtoull(item.c_str(), nullptr, 10));
+  }
   return out;
 }
 
@@ -123,22 +128,9 @@ void comparePlaneFits(const Cloud& cloud, std::uint64_t seed) {
               ours_s / theirs_s);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
-  int seeds = 20, views = 8, threads = 2;
-  std::vector<std::uint64_t> seed_list;
-  std::string keep;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--seed-list")) seed_list = seedList(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
-  }
-  if (seed_list.empty())
-    for (int seed = 1; seed <= seeds; ++seed) seed_list.push_back(std::uint64_t(seed));
+// Simulates, merges, models and scores each seed's kitchen, prints a line for each and the totals;
+// keeps their files under `keep` (else a temporary directory, removed).
+int runSeeds(const std::vector<std::uint64_t>& seed_list, int views, int threads, const std::string& keep) {
   const std::string root = keep.empty() ? (fs::temp_directory_path() / "kitchenmap_bench_segmentation").string() : keep;
   std::printf("environment modelling on %zu simulated kitchens (%d views per state, true poses), %d threads\n", seed_list.size(),
               views, threads);
@@ -177,12 +169,42 @@ int main(int argc, char** argv) {
     if (keep.empty()) {
       fs::remove_all(dir);
     } else {
-      std::ofstream(dir + "/segments.json") << document.dump(1);
-      std::ofstream(dir + "/scores.json") << s.dump(1);
+      writeFileAtomically(dir + "/segments.json", [&](std::ostream& out) { out << document.dump(1); });
+      writeFileAtomically(dir + "/scores.json", [&](std::ostream& out) { out << s.dump(1); });
     }
   }
   std::printf("totals (recall over the fronts the scans saw at least half of)\n");
   for (const auto& [label, t] : totals) t.print(label.c_str());
   if (keep.empty()) fs::remove_all(root);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (kitchenmap::bench::printedUsage(argc, argv, kUsage)) return 0;
+  int seeds = 20, views = 8, threads = 2;
+  std::vector<std::uint64_t> seed_list;
+  std::string keep;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seeds")) seeds = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--seed-list")) {
+      seed_list = seedList(argv[i + 1]);
+      if (seed_list.empty()) {
+        std::fprintf(stderr, "bench_segmentation: --seed-list '%s': expected seeds like 3,5,7\n", argv[i + 1]);
+        return 2;
+      }
+    }
+    if (!std::strcmp(argv[i], "--views")) views = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
+  }
+  if (seed_list.empty())
+    for (int seed = 1; seed <= seeds; ++seed) seed_list.push_back(std::uint64_t(seed));
+  try {
+    return runSeeds(seed_list, views, threads, keep);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_segmentation: %s\n", e.what());
+    return 1;
+  }
 }
