@@ -239,16 +239,14 @@ class LocalSurface {
   // The WRANSAC band of the guess's neighbourhood (0 where it has no plane), for the cloud's
   // typical band.
   double bandAt(const Eigen::Vector3d& guess, const Eigen::Vector3d& side, double radius, Random& random) {
-    side_ = side;
-    const WeightedPlaneFit plane = localPlane(guess, radius, random);
+    const WeightedPlaneFit plane = localPlane(guess, side, radius, random);
     return plane.ok ? plane.band : 0.0;
   }
 
   Projection project(const Eigen::Vector3d& guess, const Eigen::Vector3d& side, double radius, Random& random) {
     Projection out;
     out.side = side;
-    side_ = side;
-    const WeightedPlaneFit plane = localPlane(guess, radius, random);
+    const WeightedPlaneFit plane = localPlane(guess, side, radius, random);
     if (!plane.ok || plane.inliers.size() < s_.min_support) return out;
     selectPlainNeighbours(plane, radius);
     // Plain MLS (the near neighbours, wide Gaussian weights, over their own PCA plane as standard
@@ -285,8 +283,7 @@ class LocalSurface {
   // count; those in the band that face it from another orientation go to wallsFacing().
   const std::vector<Eigen::Vector3d>& offsetsAlong(const Projection& pr, double radius) {
     index_.withinRadius(pr.point.cast<float>(), static_cast<float>(radius), idx_, sq_, false);
-    side_ = pr.side;
-    keepSide();
+    keepSide(pr.side);
     offsets_.clear();
     walls_.clear();
     if (idx_.empty()) return offsets_;
@@ -298,7 +295,7 @@ class LocalSurface {
       const Eigen::Vector3d d = unit_[j].getVector3fMap().cast<double>() - pr.point;
       if (std::abs(d.dot(pr.normal)) > 2 * s_.inlier_distance) continue;
       const Eigen::Vector3d n = unit_[j].getNormalVector3fMap().cast<double>();
-      if (side_.isZero() || !n.allFinite() || std::abs(n.dot(pr.normal)) >= kFacingCos)
+      if (pr.side.isZero() || !n.allFinite() || std::abs(n.dot(pr.normal)) >= kFacingCos)
         offsets_.push_back(d);
       else if (std::abs(n.dot(pr.normal)) < kWallCos && n.dot(d) < 0 && d.dot(pr.normal) < 0)
         walls_.push_back(d);
@@ -316,10 +313,11 @@ class LocalSurface {
   // The guess's neighbours (idx_, offsets_): first those within `radius` (inner_, with their
   // Gaussian and clump weights), whose WRANSAC plane it returns, then the others out to
   // hypot(radius, step), so that plain MLS finds the surface's points within `radius` of the
-  // guess's foot on that plane when the guess lies up to a step off it. Not ok with too few.
-  WeightedPlaneFit localPlane(const Eigen::Vector3d& guess, double radius, Random& random) {
+  // guess's foot on that plane when the guess lies up to a step off it; only those facing `side`
+  // (keepSide). Not ok with too few.
+  WeightedPlaneFit localPlane(const Eigen::Vector3d& guess, const Eigen::Vector3d& side, double radius, Random& random) {
     index_.withinRadius(guess.cast<float>(), static_cast<float>(std::hypot(radius, s_.step)), idx_, sq_, false);
-    keepSide();
+    keepSide(side);
     inner_ = innerFirst(radius);
     // Fewer neighbours than a surface of min_density_share of the typical density would give: a
     // clump of sparse outliers, which the adaptive WRANSAC band would otherwise take for a surface
@@ -340,15 +338,15 @@ class LocalSurface {
     return fitPlaneWeightedRansac(offsets_.data(), weights_.data(), inner_, s_.ransac, random);
   }
 
-  // Drops from idx_ and sq_ the neighbours whose input normals face away from side_ (more than
+  // Drops from idx_ and sq_ the neighbours whose input normals face away from `side` (more than
   // 90 degrees off): the other side of a wall thinner than the neighbourhood. Points without a
   // normal stay.
-  void keepSide() {
-    if (side_.isZero()) return;
+  void keepSide(const Eigen::Vector3d& side) {
+    if (side.isZero()) return;
     std::size_t kept = 0;
     for (std::size_t j = 0; j < idx_.size(); ++j) {
       const Eigen::Vector3d n = unit_[idx_[j]].getNormalVector3fMap().cast<double>();
-      if (n.dot(side_) < 0) continue;
+      if (n.dot(side) < 0) continue;
       idx_[kept] = idx_[j];
       sq_[kept] = sq_[j];
       ++kept;
@@ -442,7 +440,6 @@ class LocalSurface {
   std::size_t inner_ = 0;    // idx_[0..inner_) lie within the radius of the guess
   double nearest_sq_ = 0;    // squared distance from the guess to its nearest neighbour
   std::vector<Eigen::Vector3d> walls_;
-  Eigen::Vector3d side_ = Eigen::Vector3d::Zero();
 };
 
 // h = mu + k * sigma of the points' mean distances to their k nearest neighbours, with mu and
